@@ -83,6 +83,17 @@ struct LocalDirectionSettings {
   /// rad/s: a stride turning faster than this about the vertical gives no estimate of its own
   /// (its output is the median of the previous ones); 45 deg/s as the corpus' validity rule
   double max_turn_rate = 0.785;
+  /// Re-level each stride window by its mean acceleration (over a stride the body returns to
+  /// the same state, so a horizontal mean is the attitude filter's tilt error): docs/accuracy.md
+  bool relevel_stride = true;
+  /// 0..1, pull of a palm estimate toward the nearest levelled screen axis (+-x, +-y) of the
+  /// phone when that axis lies within palm_axis_gate_deg: for apps whose users look at the
+  /// screen and hold the phone square to the walk. 1 = take the axis; 0 (default) = no prior,
+  /// the phone may be held any way. On ms-ilc 1 halves the heading error, on Inria it helps one
+  /// user and not the other, and a phone held 20 deg off square gets 20 deg wrong
+  /// (docs/accuracy.md, "Palm screen-axis prior").
+  double palm_axis_prior = 0.0;
+  double palm_axis_gate_deg = 40.0;  ///< deg, beyond this from every screen axis: no prior
   int turn_holdoff_steps = 0;  ///< steps after such a stride that give no estimate either (2 cost 1-2 deg on inria)
 };
 

@@ -16,6 +16,7 @@ namespace walkcompass {
 namespace {
 
 constexpr double kGravity = 9.80665;  // m/s^2
+constexpr double kPi = 3.14159265358979323846;
 constexpr std::size_t kMaxHistorySteps = 64;  // steps kept for the median filter (bounded)
 // The window of a step is one stride centred on its heel strike plus this margin on each side
 // (in step periods), so that lagged samples of the covariance rules stay inside it.
@@ -102,6 +103,7 @@ struct Estimator::Impl {
     if constexpr (!kMirrorHistory) window_scratch.reserve(buffer.capacity());
     same.reserve(kMaxHistorySteps);
     median_scratch.reserve(kMaxHistorySteps);
+    relevel_scratch.reserve(buffer.capacity());
   }
 
   EstimatorSettings settings;
@@ -115,6 +117,7 @@ struct Estimator::Impl {
   // The last `history` seconds of accelerometer samples, time-sorted.
   RingBuffer<LevelledSample, kMirrorHistory> buffer;
   std::vector<LevelledSample> window_scratch;  // a window that wraps (capacity fixed)
+  std::vector<LevelledSample> relevel_scratch;
   RingBuffer<PendingStep> pending;  // heel strikes waiting for the samples that follow them
   RingBuffer<DoneStep> done;        // the last kMaxHistorySteps steps' raw directions
   RingBuffer<StepEvent> out;        // events not yet polled
@@ -277,6 +280,7 @@ struct Estimator::Impl {
       window = window_scratch;
     }
     if (last_dropped_t >= lo) e.flags |= kStepIncomplete;  // samples lost to a too-fast stream
+    if (settings.local.relevel_stride && period > 0.0) relevel(window, q_at_t, e.t, period);
     e.gravity_dir = q_at_t.conjugate() * Vec3::UnitZ();
     StepWindow w{e.t, period, p.index, p.strike.prominence, q_at_t, window};
 
@@ -366,6 +370,7 @@ struct Estimator::Impl {
         ++voters;
       }
       if (vote < 0) axis = -axis;
+      if (e.placement == Placement::palm) axis = apply_axis_prior(axis, e.gravity_dir);
       e.local = axis;
     } else {
       e.flags |= kStepWarmingUp;
@@ -373,6 +378,52 @@ struct Estimator::Impl {
     if (e.local && have_mag) attach_heading(e, q_at_t);
     if (observer) observer(w, e);
     if (out.push_back(e)) ++dropped_events;
+  }
+
+  // Over one stride the body returns to the same state, so the stride's mean acceleration is
+  // zero: a mean left in the levelled frame is the attitude filter's tilt error (a linear
+  // acceleration it took for gravity). Rotate the window (and the heel-strike orientation) so
+  // that the mean points along gravity. Small, consistent gains on both Inria users
+  // (docs/accuracy.md, "Stride re-levelling").
+  void relevel(std::span<const LevelledSample>& window, Quat& q_at_t, double t, double period) {
+    Vec3 mean = Vec3::Zero();
+    double n = 0.0;
+    for (const auto& s : window) {
+      if (s.t < t - period || s.t >= t + period) continue;
+      mean += s.accel;
+      n += 1.0;
+    }
+    if (n <= 0.0) return;
+    const Vec3 up(0.0, 0.0, kGravity);
+    const Quat r = Quat::FromTwoVectors(mean / n + up, Vec3::UnitZ());
+    relevel_scratch.clear();  // capacity reserved at construction: no allocation
+    for (const auto& s : window)
+      relevel_scratch.push_back(LevelledSample{s.t, r * (s.accel + up) - up, r * s.orientation});
+    window = relevel_scratch;
+    q_at_t = r * q_at_t;
+  }
+
+  // Palm prior: a phone held in the palm is looked at, so it is held square to the walk, one of
+  // its screen axes (+-x, +-y; on the corpus +y) near the walking direction. Pull the estimate
+  // toward the nearest levelled screen axis when it lies within the gate. The sign stays the
+  // estimate's (walking backward still reverses it).
+  Vec3 apply_axis_prior(const Vec3& axis, const Vec3& gravity_dir) const {
+    const double w = settings.local.palm_axis_prior;
+    const double gate = settings.local.palm_axis_gate_deg;
+    if (w <= 0.0) return axis;
+    Vec3 best = Vec3::Zero();
+    double best_dot = -2.0;
+    const Vec3 axes[4] = {Vec3(1, 0, 0), Vec3(0, 1, 0), Vec3(-1, 0, 0), Vec3(0, -1, 0)};
+    for (const Vec3& a : axes) {
+      Vec3 h = a - a.dot(gravity_dir) * gravity_dir;
+      if (h.norm() < 0.3) continue;  // this axis points mostly up or down
+      h.normalize();
+      const double c = h.dot(axis);
+      if (c > best_dot) { best_dot = c; best = h; }
+    }
+    if (best_dot < std::cos(gate * kPi / 180.0)) return axis;
+    const Vec3 m = (1.0 - w) * axis + w * best;
+    return m.norm() > 1e-9 ? Vec3(m.normalized()) : axis;
   }
 
   void attach_heading(StepEvent& e, const Quat& q_at_t) {

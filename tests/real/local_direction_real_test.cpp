@@ -148,8 +148,8 @@ void target_or_guard(const char* what, double measured, double target, double gu
 TEST(InriaLocalDirectionNotYetMet, PalmMedian) {
   WALKCOMPASS_REQUIRE_CORPUS("inria-attitude");
   const auto& s = stats(run_dataset("inria-attitude", true), "palm");
-  target_or_guard("palm_median_deg", s.median, 12.0, 14.0);
-  target_or_guard("palm_straight_median_deg", s.median_straight, 8.0, 11.5);
+  target_or_guard("palm_median_deg", s.median, 12.0, 13.8);
+  target_or_guard("palm_straight_median_deg", s.median_straight, 8.0, 10.5);
   EXPECT_LE(s.flip_share, 0.05);
 }
 
@@ -164,7 +164,7 @@ TEST(InriaLocalDirectionNotYetMet, PocketFlips) {
   const auto& s = stats(run_dataset("inria-attitude", true), "pocket");
   EXPECT_LE(s.median, 15.0);
   EXPECT_LE(s.median_straight, 8.0);
-  target_or_guard("pocket_flip_share", s.flip_share, 0.05, 0.065);
+  target_or_guard("pocket_flip_share", s.flip_share, 0.05, 0.062);
 }
 
 }  // namespace

@@ -20,6 +20,12 @@ void add_estimator_options(CLI::App& cmd, EstimatorOptions& o) {
                  "(take meta.json's placement)")
       ->check(CLI::IsMember({"auto", "palm", "pocket", "swing", "ear", "meta"}))
       ->capture_default_str();
+  cmd.add_option("--palm-axis-prior", o.palm_axis_prior,
+                 "0..1: in the palm, pull the walking direction toward the phone's nearest\n"
+                 "screen axis when it is within 40 deg (for users who look at the screen and\n"
+                 "hold the phone square; 0 = the phone may be held any way)")
+      ->check(CLI::Range(0.0, 1.0))
+      ->capture_default_str();
   cmd.add_option("--anchor", o.anchor,
                  "heel-strike anchor signal: auto (by placement), gravity (acceleration along\n"
                  "gravity), sum (sum of the three axes, the paper's pocket rule)")
@@ -63,6 +69,7 @@ EstimatorSettings make_settings(const EstimatorOptions& o, const TraceMeta& meta
     s.placement.forced = meta.placement;
   else if (o.placement != "auto")
     s.placement.forced = placement_from_string(o.placement);
+  s.local.palm_axis_prior = o.palm_axis_prior;
   if (o.anchor != "auto") {
     s.steps.force_anchor = true;
     s.steps.sum_of_axes = o.anchor == "sum";

@@ -14,6 +14,7 @@ struct EstimatorOptions {
   std::string method = "hwa";
   std::string placement = "auto";
   std::string anchor = "auto";
+  double palm_axis_prior = 0.0;
   std::string north = "complementary";
   std::optional<double> lat_deg, lon_deg, alt_km;
   std::string date;  ///< decimal year or YYYY-MM-DD; empty: meta.json's

@@ -1,0 +1,126 @@
+// Stride re-levelling and the palm screen-axis prior (LocalDirectionSettings), on simulated
+// walks with exact truth.
+#include <gtest/gtest.h>
+
+#include "walkcompass/estimator.hpp"
+#include "walkcompass/eval/metrics.hpp"
+#include "walkcompass/sim/simulator.hpp"
+
+namespace walkcompass {
+namespace {
+
+// Median horizontal error (deg) of the local direction against truth, and the median angle of the
+// estimate from the phone's levelled +y axis.
+struct Result {
+  double error_deg = 0.0;
+  double from_y_deg = 0.0;
+};
+
+Result run(const Trace& trace, const EstimatorSettings& s) {
+  std::vector<double> err, from_y;
+  for (const auto& e : run_estimator(trace, s)) {
+    if (!e.local) continue;
+    auto truth = eval::truth_at(trace.truth, e.t);
+    if (!truth || !truth->valid || !truth->local) continue;
+    err.push_back(eval::horizontal_angle_deg(*e.local, *truth->local, e.gravity_dir));
+    from_y.push_back(eval::horizontal_angle_deg(*e.local, Vec3::UnitY(), e.gravity_dir));
+  }
+  EXPECT_GT(err.size(), 30u);
+  return {eval::median(err), eval::median(from_y)};
+}
+
+Trace palm_walk(double yaw_deg) {
+  sim::SimSettings s;
+  s.seed = 5;
+  s.placement = Placement::palm;
+  s.phone_pitch_deg = 30.0;
+  s.phone_yaw_deg = yaw_deg;
+  s.duration_s = 40.0;
+  return sim::simulate(s);
+}
+
+EstimatorSettings palm_settings(double prior) {
+  EstimatorSettings s;
+  s.placement.forced = Placement::palm;
+  s.local.palm_axis_prior = prior;
+  return s;
+}
+
+TEST(PalmAxisPrior, OffByDefault) { EXPECT_EQ(EstimatorSettings{}.local.palm_axis_prior, 0.0); }
+
+TEST(PalmAxisPrior, SnapsToTheScreenAxisWithinTheGate) {
+  // Held 15 deg off square: without the prior the estimate follows the walk, with it the
+  // estimate is the phone's +y axis (and so 15 deg off the walk).
+  const Trace trace = palm_walk(15.0);
+  const Result free = run(trace, palm_settings(0.0));
+  const Result snapped = run(trace, palm_settings(1.0));
+  EXPECT_LT(free.error_deg, 8.0);
+  EXPECT_GT(free.from_y_deg, 8.0);
+  EXPECT_LT(snapped.from_y_deg, 1.0);
+  EXPECT_NEAR(snapped.error_deg, 15.0, 4.0);
+  // Half the pull: in between.
+  const Result half = run(trace, palm_settings(0.5));
+  EXPECT_LT(half.from_y_deg, free.from_y_deg - 3.0);
+  EXPECT_GT(half.from_y_deg, snapped.from_y_deg + 3.0);
+}
+
+TEST(PalmAxisPrior, LeavesAPhoneHeldFarOffSquareAlone) {
+  // Held 45 deg off square, 45 deg from both +y and +x: every screen axis is beyond the 40 deg
+  // gate, so there is no pull.
+  const Trace trace = palm_walk(45.0);
+  const Result free = run(trace, palm_settings(0.0));
+  const Result prior = run(trace, palm_settings(1.0));
+  EXPECT_NEAR(prior.error_deg, free.error_deg, 1.0);
+  EXPECT_LT(prior.error_deg, 10.0);
+}
+
+// Largest horizontal mean acceleration (m/s^2) over the stride of any step window the local rule
+// saw: zero when the window is level.
+double worst_stride_mean(const Trace& trace, const EstimatorSettings& s) {
+  Estimator est(s);
+  double worst = 0.0;
+  std::size_t windows = 0;
+  est.set_step_observer([&](const StepWindow& w, const StepEvent&) {
+    if (w.period <= 0.0) return;
+    Vec3 mean = Vec3::Zero();
+    double n = 0.0;
+    for (const auto& x : w.samples)
+      if (x.t >= w.t - w.period && x.t < w.t + w.period) {
+        mean += x.accel;
+        n += 1.0;
+      }
+    if (n < 8.0) return;
+    ++windows;
+    worst = std::max(worst, (mean / n).head<2>().norm());
+  });
+  StepEvent e;
+  for_each_merged(trace, [&](const SensorSample& x) {
+    est.push(x);
+    while (est.poll(e)) {
+    }
+  });
+  est.finish();
+  EXPECT_GT(windows, 30u);
+  return worst;
+}
+
+TEST(StrideRelevel, StrideWindowsAreLevelled) {
+  // An uncorrected gyroscope bias tilts the attitude filter (until its integral term learns it):
+  // the stride windows then carry a horizontal mean, which the re-levelling takes out.
+  sim::SimSettings sim_settings;
+  sim_settings.seed = 9;
+  sim_settings.placement = Placement::palm;
+  sim_settings.phone_pitch_deg = 30.0;
+  sim_settings.duration_s = 30.0;
+  sim_settings.gyro_bias_radps = Vec3(0.1, -0.05, 0.0);
+  const Trace trace = sim::simulate(sim_settings);
+  EstimatorSettings with = palm_settings(0.0), without = palm_settings(0.0);
+  without.local.relevel_stride = false;
+  EXPECT_GT(worst_stride_mean(trace, without), 0.05);
+  EXPECT_LT(worst_stride_mean(trace, with), 1e-6);
+  // And the result stays as good on this walk.
+  EXPECT_LT(run(trace, with).error_deg, 5.0);
+}
+
+}  // namespace
+}  // namespace walkcompass
