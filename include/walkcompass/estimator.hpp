@@ -40,6 +40,14 @@ class Estimator {
   [[nodiscard]] const PlacementFeatures& placement_features() const noexcept;
 
   [[nodiscard]] std::size_t rejected_samples() const noexcept;
+  /// Times the state was reset because a sensor's samples stopped for longer than
+  /// EstimatorSettings::gap_reset (attitude, step detection, windows, median history and north
+  /// start again; the next step carries kStepGapReset).
+  [[nodiscard]] std::size_t gap_resets() const noexcept;
+  /// Time (s) of the first sample after the latest such gap, and the gap's length (s); 0 before
+  /// any.
+  [[nodiscard]] double last_gap_t() const noexcept;
+  [[nodiscard]] double last_gap_length() const noexcept;
   /// Accelerometer samples that left the fixed history early (rate above 500 Hz).
   [[nodiscard]] std::size_t dropped_samples() const noexcept;
   /// Events dropped because more than 512 waited unpolled.

@@ -132,6 +132,9 @@ struct Estimator::Impl {
   std::uint64_t strikes = 0;  // heel strikes since the last reset
   std::uint64_t emitted = 0;
   std::size_t rejected = 0;
+  std::size_t gap_resets = 0;
+  double last_gap_t = 0.0;
+  double last_gap_length = 0.0;
   std::uint64_t primary_parity = 0;
   double parity_height[2] = {0.0, 0.0};
   int estimates = 0;
@@ -139,7 +142,13 @@ struct Estimator::Impl {
   Placement placement = Placement::unknown;  // the classifier's latest decision
   double placement_decided_t = -1e300;
 
-  void soft_reset() {
+  void soft_reset(double t, double gap) {
+    ++gap_resets;
+    last_gap_t = t;
+    last_gap_length = gap;
+    // Without samples the attitude was not followed either: level it again from the next
+    // accelerometer sample (the gyroscope's own timing restarts with it).
+    attitude.reset();
     detector.reset();
     global.reset();  // the gyroscope did not integrate across the gap: north must be re-found
     buffer.clear();
@@ -175,7 +184,11 @@ struct Estimator::Impl {
       ++rejected;
       return;
     }
-    if (last_sensor_t[k] > -1e299 && s.t - last_sensor_t[k] > settings.gap_reset) soft_reset();
+    // A gap resets once: the other sensors' samples after the same hole find the state already
+    // reset while they were silent.
+    if (last_sensor_t[k] > -1e299 && s.t - last_sensor_t[k] > settings.gap_reset &&
+        !(gap_resets > 0 && last_sensor_t[k] < last_gap_t))
+      soft_reset(s.t, s.t - last_sensor_t[k]);
     last_sensor_t[k] = s.t;
     last_t = std::max(last_t, s.t);
     switch (s.kind) {
@@ -417,6 +430,9 @@ const PlacementFeatures& Estimator::placement_features() const noexcept {
 std::size_t Estimator::dropped_samples() const noexcept { return impl_->dropped_samples; }
 std::size_t Estimator::dropped_events() const noexcept { return impl_->dropped_events; }
 std::size_t Estimator::rejected_samples() const noexcept { return impl_->rejected; }
+std::size_t Estimator::gap_resets() const noexcept { return impl_->gap_resets; }
+double Estimator::last_gap_t() const noexcept { return impl_->last_gap_t; }
+double Estimator::last_gap_length() const noexcept { return impl_->last_gap_length; }
 const EstimatorSettings& Estimator::settings() const noexcept { return impl_->settings; }
 
 std::vector<StepEvent> run_estimator(const Trace& trace, const EstimatorSettings& settings) {

@@ -106,6 +106,13 @@ TEST(EstimatorStream, GapResetsAndFlagsTheNextStep) {
     if (e.t > 53.0 && (e.flags & kStepGapReset)) flagged = true;
   EXPECT_TRUE(flagged);
   for (const auto& e : events) EXPECT_FALSE(e.t > 50.0 && e.t < 53.0) << e.t;
+  // One reset (the three sensors' gaps are one gap: the first sample after it resets, the
+  // others then follow within a second of it), reported with its time and length.
+  Estimator est;
+  for_each_merged(trace, [&](const SensorSample& s) { est.push(s); });
+  EXPECT_EQ(est.gap_resets(), 1U);
+  EXPECT_NEAR(est.last_gap_t(), 53.0, 0.05);
+  EXPECT_NEAR(est.last_gap_length(), 3.0, 0.05);
 }
 
 TEST(EstimatorStream, StillPhoneGivesNoSteps) {

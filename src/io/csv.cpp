@@ -108,6 +108,71 @@ void append_shortest(std::string& out, double v) {
   out.append(buf, static_cast<std::size_t>(res.ptr - buf));
 }
 
+// ---- RowLog ---------------------------------------------------------------------------------
+
+RowLog::RowLog(InputSummary& summary, std::vector<std::string> streams, std::string file,
+               bool strict)
+    : summary_(&summary), streams_(std::move(streams)), file_(std::move(file)), strict_(strict) {
+  for (const auto& s : streams_) summary_->stream(s, file_);
+}
+
+RowLog::RowLog(InputSummary& summary, std::string stream, std::string file, bool strict)
+    : RowLog(summary, std::vector<std::string>{std::move(stream)}, std::move(file), strict) {}
+
+void RowLog::used() {
+  for (const auto& s : streams_) {
+    StreamSummary& st = summary_->stream(s);
+    ++st.read;
+    ++st.used;
+  }
+}
+
+void RowLog::reject(const RowError& e, bool unterminated) {
+  if (strict_) throw e;
+  const std::string reason = unterminated ? std::string("truncated last line") : e.reason();
+  const std::string message =
+      unterminated ? e.message() + " (last line, no line end: truncated?)" : e.message();
+  for (const auto& s : streams_) summary_->reject(s, reason, e.line(), message);
+}
+
+void classify_bad_number(std::string_view text, std::string_view what, std::string& reason,
+                         std::string& message) {
+  text = trim(text);
+  const std::string in = " in " + std::string(what);
+  if (text.empty()) {
+    reason = "empty field";
+    message = "empty field" + in;
+    return;
+  }
+  std::string_view t = text;
+  if (t.front() == '+' || t.front() == '-') t.remove_prefix(1);
+  double probe = 0.0;
+  const auto [ptr, ec] = std::from_chars(t.data(), t.data() + t.size(), probe);
+  const bool whole = ptr == t.data() + t.size();
+  if (whole && ec == std::errc{} && !std::isfinite(probe)) {
+    reason = "non-finite value";
+    message = "non-finite value " + quote(text) + in;
+    return;
+  }
+  if (whole && ec == std::errc::result_out_of_range) {
+    reason = "number out of range";
+    message = "number out of range " + quote(text) + in;
+    return;
+  }
+  if (std::count(text.begin(), text.end(), ',') == 1) {
+    std::string dotted(text);
+    dotted[dotted.find(',')] = '.';
+    double v = 0.0;
+    if (parse_double(dotted, v)) {
+      reason = "decimal comma";
+      message = "decimal comma in " + quote(text) + in + " (a decimal point is needed)";
+      return;
+    }
+  }
+  reason = "malformed number";
+  message = "malformed number " + quote(text) + in;
+}
+
 // ---- CsvReader ------------------------------------------------------------------------------
 
 namespace {
@@ -194,10 +259,15 @@ std::size_t CsvReader::remaining_rows_hint() const noexcept {
 
 void CsvReader::fail(const std::string& message) const { throw InputError(name_, line_no_, message); }
 
+void CsvReader::fail_row(const std::string& reason, const std::string& message) const {
+  throw RowError(name_, line_no_, reason, message);
+}
+
 bool CsvReader::next_line(std::string_view& line) {
   if (in_ != nullptr) {
     if (!std::getline(*in_, line_buf_)) return false;
     line = line_buf_;
+    unterminated_ = in_->eof();
   } else {
     while (true) {
       const char* begin = buf_.get() + pos_;
@@ -207,12 +277,14 @@ bool CsvReader::next_line(std::string_view& line) {
         const auto len = static_cast<std::size_t>(static_cast<const char*>(nl) - begin);
         line = std::string_view(begin, len);
         pos_ += len + 1;
+        unterminated_ = false;
         break;
       }
       if (refill()) continue;
       if (left == 0) return false;
       line = std::string_view(buf_.get() + pos_, left);  // last line, no final newline
       pos_ = end_;
+      unterminated_ = true;
       break;
     }
   }
@@ -228,7 +300,7 @@ void CsvReader::split(std::string_view line) {
   fields_.clear();
   std::size_t start = 0;
   while (true) {
-    const std::size_t comma = line.find(',', start);
+    const std::size_t comma = line.find(delim_, start);
     if (comma == std::string_view::npos) {
       fields_.push_back(trim(line.substr(start)));
       break;
@@ -258,7 +330,11 @@ std::size_t CsvReader::read_header(const std::vector<std::string_view>& columns,
   found.reserve(fields_.size());
   for (const auto f : fields_) found.emplace_back(f);
   const std::string found_text = join(found);
-  const std::string both = " (expected header '" + expected + "', found '" + found_text + "')";
+  std::string both = " (expected header '" + expected + "', found '" + found_text + "')";
+  if (delim_ == ',' && found.size() == 1 &&
+      (found[0].find(';') != std::string::npos || found[0].find('\t') != std::string::npos))
+    both += "; the file is separated by ';' or tabs: this format is comma-separated, with a "
+            "decimal point";
   for (std::size_t i = 0; i < found.size() && i < columns.size(); ++i) {
     if (found[i] != columns[i]) {
       fail("header column " + std::to_string(i + 1) + ": expected '" + std::string(columns[i]) +
@@ -300,12 +376,21 @@ bool CsvReader::next_row() {
       continue;
     }
     if (pending_blank_ != 0) {
-      throw InputError(name_, pending_blank_, "empty line in the middle of the data");
+      const RowError e(name_, pending_blank_, "blank line", "empty line in the middle of the data");
+      pending_blank_ = 0;
+      if (log_ == nullptr) throw e;
+      log_->reject(e);
     }
     split(line);
     if (fields_.size() != header_.size()) {
-      fail("expected " + std::to_string(header_.size()) + " fields (" + join(header_) +
-           "), found " + std::to_string(fields_.size()));
+      std::string msg = "expected " + std::to_string(header_.size()) + " fields (" +
+                        join(header_) + "), found " + std::to_string(fields_.size());
+      if (delim_ == ',' && fields_.size() > header_.size())
+        msg += " (decimal commas? numbers need a decimal point)";
+      const RowError e(name_, line_no_, "wrong field count", msg);
+      if (log_ == nullptr) throw e;
+      log_->reject(e, unterminated_);
+      continue;
     }
     ++rows_;
     return true;
@@ -315,55 +400,80 @@ bool CsvReader::next_row() {
 
 double CsvReader::number(std::size_t i) const {
   const std::string_view text = fields_[i];  // already trimmed by split()
-  if (text.empty()) fail("empty field in column '" + header_[i] + "'");
-  {
+  if (!text.empty()) {
     const char* first = text.data();
     const char* const last = first + text.size();
     if (*first == '+') ++first;
     double v = 0.0;
-    const auto [ptr, ec] = std::from_chars(first, last, v);
-    if (ec == std::errc{} && ptr == last && std::isfinite(v)) return v;
+    if (decimal_comma_ && std::find(first, last, ',') != last) {
+      std::string dotted(first, last);
+      std::replace(dotted.begin(), dotted.end(), ',', '.');
+      const auto [ptr, ec] = std::from_chars(dotted.data(), dotted.data() + dotted.size(), v);
+      if (ec == std::errc{} && ptr == dotted.data() + dotted.size() && std::isfinite(v)) return v;
+    } else {
+      const auto [ptr, ec] = std::from_chars(first, last, v);
+      if (ec == std::errc{} && ptr == last && std::isfinite(v)) return v;
+    }
   }
-  std::string_view t = text;
-  if (t.front() == '+' || t.front() == '-') t.remove_prefix(1);
-  double probe = 0.0;
-  const auto [ptr, ec] = std::from_chars(t.data(), t.data() + t.size(), probe);
-  if (ptr == t.data() + t.size() && ec == std::errc{} && !std::isfinite(probe)) {
-    fail("non-finite value " + quote(text) + " in column '" + header_[i] + "'");
-  }
-  if (ptr == t.data() + t.size() && ec == std::errc::result_out_of_range) {
-    fail("number out of range " + quote(text) + " in column '" + header_[i] + "'");
-  }
-  fail("malformed number " + quote(text) + " in column '" + header_[i] + "'");
+  std::string reason, message;
+  classify_bad_number(text, "column '" + header_[i] + "'", reason, message);
+  fail_row(reason, message);
 }
 
 // ---- SampleReader ---------------------------------------------------------------------------
 
-void check_time_order(const CsvReader& r, double t, double& last_t, bool& have_last) {
-  if (have_last && t < last_t) {
-    char prev[64];
-    char cur[64];
-    const auto p = std::to_chars(prev, prev + sizeof prev, last_t);
-    const auto c = std::to_chars(cur, cur + sizeof cur, t);
-    r.fail("time goes backwards: t = " + std::string(cur, c.ptr) + " after t = " +
-           std::string(prev, p.ptr));
-  }
-  last_t = t;
-  have_last = true;
+std::string fmt_seconds(double s) {
+  std::string out;
+  append_general(out, s, 6);
+  return out + " s";
 }
 
-SampleReader::SampleReader(CsvReader reader, SensorKind kind)
-    : csv_(std::move(reader)), kind_(kind) {
+void check_time_order(const CsvReader& r, double t, double last_t, bool have_last,
+                      bool allow_equal) {
+  if (!have_last || t > last_t || (allow_equal && t == last_t)) return;
+  char prev[64];
+  char cur[64];
+  const auto p = std::to_chars(prev, prev + sizeof prev, last_t);
+  const auto c = std::to_chars(cur, cur + sizeof cur, t);
+  const std::string times = "t = " + std::string(cur, c.ptr) + " after t = " + std::string(prev, p.ptr);
+  if (t == last_t) r.fail_row("duplicated timestamp", "duplicated timestamp: " + times + " (the first is kept)");
+  r.fail_row("time goes backwards", "time goes backwards: " + times);
+}
+
+SampleReader::SampleReader(CsvReader reader, SensorKind kind, InputSummary& summary, bool strict)
+    : csv_(std::move(reader)),
+      log_(summary, std::string(to_string(kind)), csv_.name(), strict),
+      kind_(kind) {
+  csv_.set_log(&log_);
   csv_.read_header({"t", "x", "y", "z"}, {4});
 }
 
 bool SampleReader::next(SensorSample& s) {
-  if (!csv_.next_row()) return false;
-  s.kind = kind_;
-  s.t = csv_.number(0);
-  check_time_order(csv_, s.t, last_t_, have_last_);
-  s.v = Vec3(csv_.number(1), csv_.number(2), csv_.number(3));
-  return true;
+  while (csv_.next_row()) {
+    try {
+      s.kind = kind_;
+      s.t = csv_.number(0);
+      if (have_last_ && s.t < last_t_ - log_.summary().gap_s && !backwards_) {
+        backwards_ = true;  // warned once per jump
+        log_.summary().warnings.push_back(
+            std::string(to_string(kind_)) + ": clock jumps back by " + fmt_seconds(last_t_ - s.t) +
+            " at " + csv_.name() + ":" + std::to_string(csv_.line()) +
+            " (t = " + fmt_seconds(s.t) + " after " + fmt_seconds(last_t_) +
+            "): the rows until it passes the last good time are rejected");
+      }
+      check_time_order(csv_, s.t, last_t_, have_last_, /*allow_equal=*/false);
+      s.v = Vec3(csv_.number(1), csv_.number(2), csv_.number(3));
+    } catch (const RowError& e) {
+      log_.reject(e, csv_.unterminated());
+      continue;
+    }
+    backwards_ = false;
+    last_t_ = s.t;
+    have_last_ = true;
+    log_.used();
+    return true;
+  }
+  return false;
 }
 
 }  // namespace walkcompass::io::detail

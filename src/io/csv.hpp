@@ -15,12 +15,55 @@
 #include <memory>
 #include <string>
 #include <string_view>
+#include <utility>
 #include <vector>
 
 #include "walkcompass/io/input_error.hpp"
+#include "walkcompass/io/input_summary.hpp"
 #include "walkcompass/types.hpp"
 
 namespace walkcompass::io::detail {
+
+/// A bad row (not a bad file): an InputError with the short reason it is counted under in the
+/// InputSummary ("malformed number", "wrong field count", ...; docs/bad-input.md).
+class RowError : public InputError {
+ public:
+  RowError(std::string file, std::size_t line, std::string reason, std::string message)
+      : InputError(std::move(file), line, std::move(message)), reason_(std::move(reason)) {}
+  [[nodiscard]] const std::string& reason() const noexcept { return reason_; }
+
+ private:
+  std::string reason_;
+};
+
+/// Where the rows of one file are counted, under one or more streams of an InputSummary (a
+/// phyphox row holds a sample of several sensors). A bad row is counted and skipped, or, when
+/// strict, thrown.
+class RowLog {
+ public:
+  RowLog(InputSummary& summary, std::vector<std::string> streams, std::string file, bool strict);
+  RowLog(InputSummary& summary, std::string stream, std::string file, bool strict);
+  /// One row went into the trace.
+  void used();
+  /// Counts a bad row, or (strict) throws it. `unterminated`: the row is the file's last line
+  /// and has no line end: counted as "truncated last line".
+  void reject(const RowError& e, bool unterminated = false);
+  [[nodiscard]] bool strict() const noexcept { return strict_; }
+  [[nodiscard]] InputSummary& summary() noexcept { return *summary_; }
+  [[nodiscard]] const std::string& file() const noexcept { return file_; }
+
+ private:
+  InputSummary* summary_;
+  std::vector<std::string> streams_;
+  std::string file_;
+  bool strict_;
+};
+
+/// The reason a field that is not a finite number is rejected for: "non-finite value" (NaN,
+/// Inf), "number out of range", "decimal comma" ("0,5": a decimal point is needed),
+/// "empty field" or "malformed number"; and the message (quoting the text, naming `what`).
+void classify_bad_number(std::string_view text, std::string_view what, std::string& reason,
+                         std::string& message);
 
 /// Parses a decimal number (std::from_chars, general format; surrounding blanks and one leading
 /// '+' accepted). False when the text is not exactly one finite number.
@@ -51,14 +94,25 @@ class CsvReader {
                           std::initializer_list<std::size_t> allowed_counts);
 
   /// Advances to the next data row. False at the end of the input (blank lines at the very end
-  /// are ignored; a blank line followed by more data is an error). Throws when the row does not
-  /// have exactly as many fields as the header.
+  /// are ignored; a blank line followed by more data is a bad row). A row without exactly as
+  /// many fields as the header is a bad row: with a log attached (set_log) bad rows are counted
+  /// there and skipped (or thrown when it is strict); without one they throw RowError.
   bool next_row();
+  /// Counts the bad rows next_row() meets in `log` (nullptr: throw them).
+  void set_log(RowLog* log) noexcept { log_ = log; }
+  /// Fields are separated by `delim` (default ','); `decimal_comma`: numbers are written with a
+  /// decimal comma ("0,5"; phyphox's semicolon and tab exports). Call before read_header.
+  void set_separator(char delim, bool decimal_comma) noexcept {
+    delim_ = delim;
+    decimal_comma_ = decimal_comma;
+  }
+  /// The current line is the last of the file and has no line end (a truncated write?).
+  [[nodiscard]] bool unterminated() const noexcept { return unterminated_; }
 
   [[nodiscard]] std::size_t columns() const noexcept { return header_.size(); }
   [[nodiscard]] std::string_view field(std::size_t i) const noexcept { return fields_[i]; }
   [[nodiscard]] bool field_empty(std::size_t i) const noexcept { return fields_[i].empty(); }
-  /// Field i of the current row as a finite number; throws (quoting the text) otherwise.
+  /// Field i of the current row as a finite number; throws RowError (quoting the text) otherwise.
   [[nodiscard]] double number(std::size_t i) const;
   /// 1-based line number of the current row (or of the header after read_header).
   [[nodiscard]] std::size_t line() const noexcept { return line_no_; }
@@ -70,8 +124,10 @@ class CsvReader {
   /// 0 when streaming), for reserving memory.
   [[nodiscard]] std::size_t remaining_rows_hint() const noexcept;
 
-  /// Throws InputError(name, line(), message).
+  /// Throws InputError(name, line(), message): the file as a whole is wrong (header...).
   [[noreturn]] void fail(const std::string& message) const;
+  /// Throws RowError(name, line(), reason, message): this row is wrong.
+  [[noreturn]] void fail_row(const std::string& reason, const std::string& message) const;
 
  private:
   CsvReader() = default;
@@ -100,24 +156,38 @@ class CsvReader {
   std::vector<std::string> header_;
   std::vector<std::string_view> fields_;
   std::size_t pending_blank_ = 0;    // line number of a blank line not yet known to be trailing
+  RowLog* log_ = nullptr;            // where bad rows are counted (nullptr: thrown)
+  char delim_ = ',';
+  bool decimal_comma_ = false;
+  bool unterminated_ = false;        // the current line had no line end
 };
 
-/// One sensor file (t,x,y,z), one sample at a time, time order checked (equal times allowed).
+/// One sensor file (t,x,y,z), one sample at a time. Bad rows (malformed, non-finite, wrong field
+/// count, time going backwards, a time equal to the previous one: the first is kept) are
+/// counted in the summary under the sensor's name and skipped, or thrown when `strict`.
 class SampleReader {
  public:
-  SampleReader(CsvReader reader, SensorKind kind);
-  /// Reads the next sample; false at the end.
+  SampleReader(CsvReader reader, SensorKind kind, InputSummary& summary, bool strict);
+  SampleReader(SampleReader&&) = delete;  // the reader points at log_
+  /// Reads the next good sample; false at the end.
   bool next(SensorSample& s);
   [[nodiscard]] const CsvReader& csv() const noexcept { return csv_; }
 
  private:
   CsvReader csv_;
+  RowLog log_;
   SensorKind kind_;
   double last_t_ = 0.0;
   bool have_last_ = false;
+  bool backwards_ = false;  // inside a run of rows before a backward clock jump was caught up
 };
 
-/// Throws (at the reader's current line) when t < previous t; updates the previous time.
-void check_time_order(const CsvReader& r, double t, double& last_t, bool& have_last);
+/// Throws RowError (at the reader's current line) when t < previous t ("time goes backwards")
+/// or t == previous t and `allow_equal` is false ("duplicated timestamp"). Leaves last_t alone:
+/// the caller sets it when the row is used.
+void check_time_order(const CsvReader& r, double t, double last_t, bool have_last,
+                      bool allow_equal);
+/// "1.5 s" (6 significant digits), for messages.
+[[nodiscard]] std::string fmt_seconds(double s);
 
 }  // namespace walkcompass::io::detail

@@ -6,6 +6,7 @@
 #include <string>
 
 #include "readers/common.hpp"
+#include "sensor_check.hpp"
 #include "walkcompass/io/trace_io.hpp"
 
 namespace walkcompass::io {
@@ -106,6 +107,10 @@ Trace read_recording(const std::string& path, const ReadOptions& options) {
   ReadReport local;
   ReadReport& report = options.report != nullptr ? *options.report : local;
   report = ReadReport{};
+  InputSummary local_summary;
+  InputSummary& summary = options.summary != nullptr ? *options.summary : local_summary;
+  summary.clear();
+  const readers::RowPolicy rows{summary, options.strict};
   if (!is_file(path) && !is_dir(path)) throw InputError(path, 0, "no such file or directory");
   const RecordingFormat format = options.format ? *options.format : detect_format(path);
   report.format = format;
@@ -118,7 +123,7 @@ Trace read_recording(const std::string& path, const ReadOptions& options) {
   Trace trace;
   switch (format) {
     case RecordingFormat::walkcompass:
-      trace = read_trace(path);
+      trace = read_trace(path, options);
       report.files.push_back(join(path, "accelerometer.csv"));
       for (const char* n : {"gyroscope.csv", "magnetometer.csv", "truth.csv", "steps.csv", "meta.json"})
         if (is_file(join(path, n))) report.files.push_back(join(path, n));
@@ -126,13 +131,13 @@ Trace read_recording(const std::string& path, const ReadOptions& options) {
       report.units.push_back("walkcompass trace format v1: m/s^2 with gravity, rad/s, uT, Android axes");
       report.notes.push_back("none: native format");
       return trace;
-    case RecordingFormat::phyphox: trace = readers::read_phyphox(path, report); break;
-    case RecordingFormat::phyphox_raw: trace = readers::read_phyphox_raw(path, report); break;
-    case RecordingFormat::sensor_logger: trace = readers::read_sensor_logger(path, report); break;
-    case RecordingFormat::ms_ilc: trace = readers::read_ms_ilc(path, report); break;
-    case RecordingFormat::ipin: trace = readers::read_ipin(path, report); break;
-    case RecordingFormat::inria_android: trace = readers::read_inria_android(path, report); break;
-    case RecordingFormat::inria_ios: trace = readers::read_inria_ios(path, report); break;
+    case RecordingFormat::phyphox: trace = readers::read_phyphox(path, report, rows); break;
+    case RecordingFormat::phyphox_raw: trace = readers::read_phyphox_raw(path, report, rows); break;
+    case RecordingFormat::sensor_logger: trace = readers::read_sensor_logger(path, report, rows); break;
+    case RecordingFormat::ms_ilc: trace = readers::read_ms_ilc(path, report, rows); break;
+    case RecordingFormat::ipin: trace = readers::read_ipin(path, report, rows); break;
+    case RecordingFormat::inria_android: trace = readers::read_inria_android(path, report, rows); break;
+    case RecordingFormat::inria_ios: trace = readers::read_inria_ios(path, report, rows); break;
     case RecordingFormat::unknown:
       throw InputError(path, 0,
                        "not a recording walkcompass can read (a walkcompass trace directory, a "
@@ -140,6 +145,7 @@ Trace read_recording(const std::string& path, const ReadOptions& options) {
                        "folder, or a Microsoft ILC or IPIN log file; see docs/formats.md)");
   }
   if (trace.accelerometer.empty()) throw InputError(path, 0, "no accelerometer samples");
+  detail::check_trace(trace, summary);
   return trace;
 }
 

@@ -13,6 +13,7 @@
 #include <utility>
 
 #include "csv.hpp"
+#include "sensor_check.hpp"
 
 namespace walkcompass::io {
 
@@ -30,8 +31,9 @@ bool regular_file_exists(const std::string& path) {
   return fs::is_regular_file(path, ec);
 }
 
-std::vector<SensorSample> read_sensor(const std::string& path, SensorKind kind) {
-  detail::SampleReader r(CsvReader::from_file(path), kind);
+std::vector<SensorSample> read_sensor(const std::string& path, SensorKind kind,
+                                      InputSummary& summary, bool strict) {
+  detail::SampleReader r(CsvReader::from_file(path), kind, summary, strict);
   std::vector<SensorSample> out;
   out.reserve(r.csv().remaining_rows_hint());
   SensorSample s;
@@ -39,19 +41,41 @@ std::vector<SensorSample> read_sensor(const std::string& path, SensorKind kind) 
   return out;
 }
 
-std::vector<TruthRow> read_truth(const std::string& path) {
-  CsvReader r = CsvReader::from_file(path);
-  const std::size_t n = r.read_header(
-      {"t", "walk_heading_deg", "valid", "local_x", "local_y", "local_z", "device_heading_deg"},
-      {3, 6, 7});
-  std::vector<TruthRow> out;
+/// Reads every row of `r` with `parse` (which throws RowError for a bad row); bad rows are
+/// counted in `log` (or thrown when it is strict). Equal times are allowed (truth, steps).
+template <class Row, class Parse>
+std::vector<Row> read_rows(CsvReader& r, detail::RowLog& log, Parse parse) {
+  r.set_log(&log);
+  std::vector<Row> out;
   out.reserve(r.remaining_rows_hint());
   double last_t = 0.0;
   bool have_last = false;
   while (r.next_row()) {
-    TruthRow row;
-    row.t = r.number(0);
-    detail::check_time_order(r, row.t, last_t, have_last);
+    Row row{};
+    double t = 0.0;
+    try {
+      parse(row, t);
+      detail::check_time_order(r, t, last_t, have_last, /*allow_equal=*/true);
+    } catch (const detail::RowError& e) {
+      log.reject(e, r.unterminated());
+      continue;
+    }
+    last_t = t;
+    have_last = true;
+    log.used();
+    out.push_back(row);
+  }
+  return out;
+}
+
+std::vector<TruthRow> read_truth(const std::string& path, InputSummary& summary, bool strict) {
+  CsvReader r = CsvReader::from_file(path);
+  const std::size_t n = r.read_header(
+      {"t", "walk_heading_deg", "valid", "local_x", "local_y", "local_z", "device_heading_deg"},
+      {3, 6, 7});
+  detail::RowLog log(summary, "truth", path, strict);
+  return read_rows<TruthRow>(r, log, [&](TruthRow& row, double& t) {
+    row.t = t = r.number(0);
     row.walk_heading_deg = r.number(1);
     const std::string_view valid = r.field(2);
     if (valid == "1") {
@@ -59,7 +83,7 @@ std::vector<TruthRow> read_truth(const std::string& path) {
     } else if (valid == "0") {
       row.valid = false;
     } else {
-      r.fail("column 'valid' must be 0 or 1, found '" + std::string(valid) + "'");
+      r.fail_row("bad value", "column 'valid' must be 0 or 1, found '" + std::string(valid) + "'");
     }
     if (n >= 6) {
       // The three local_* fields are either all empty (no local truth at this row) or all set.
@@ -67,24 +91,14 @@ std::vector<TruthRow> read_truth(const std::string& path) {
       if (any) row.local = Vec3(r.number(3), r.number(4), r.number(5));
     }
     if (n >= 7 && !r.field_empty(6)) row.device_heading_deg = r.number(6);
-    out.push_back(row);
-  }
-  return out;
+  });
 }
 
-std::vector<double> read_steps(const std::string& path) {
+std::vector<double> read_steps(const std::string& path, InputSummary& summary, bool strict) {
   CsvReader r = CsvReader::from_file(path);
   r.read_header({"t"}, {1});
-  std::vector<double> out;
-  out.reserve(r.remaining_rows_hint());
-  double last_t = 0.0;
-  bool have_last = false;
-  while (r.next_row()) {
-    const double t = r.number(0);
-    detail::check_time_order(r, t, last_t, have_last);
-    out.push_back(t);
-  }
-  return out;
+  detail::RowLog log(summary, "steps", path, strict);
+  return read_rows<double>(r, log, [&](double& row, double& t) { row = t = r.number(0); });
 }
 
 // ---- meta.json ------------------------------------------------------------------------------
@@ -265,8 +279,15 @@ nlohmann::json meta_to_json(const TraceMeta& m) {
 
 // ---- public API -----------------------------------------------------------------------------
 
-constexpr const char* kNoAccelerometerRows =
-    "no data rows: accelerometer.csv needs at least one sample";
+// "header only" or "every row rejected".
+std::string no_accelerometer_rows(const InputSummary& summary) {
+  const StreamSummary* s = summary.find("accelerometer");
+  if (s == nullptr || s->read == 0)
+    return "no data rows (header only): accelerometer.csv needs at least one sample";
+  return "no usable data rows: all " + std::to_string(s->read) +
+         " rows of accelerometer.csv were rejected (first: line " +
+         std::to_string(s->reasons.front().lines.front()) + ": " + s->reasons.front().example + ")";
+}
 
 // The trace directory exists and has accelerometer.csv; returns that file's path.
 std::string checked_accelerometer_path(const std::string& dir) {
@@ -281,7 +302,11 @@ std::string checked_accelerometer_path(const std::string& dir) {
 }
 
 StreamCounts stream_samples(const std::string& dir,
-                            const std::function<void(const SensorSample&)>& on_sample) {
+                            const std::function<void(const SensorSample&)>& on_sample,
+                            const ReadOptions& options) {
+  InputSummary local;
+  InputSummary& summary = options.summary != nullptr ? *options.summary : local;
+  summary.clear();
   const std::string acc = checked_accelerometer_path(dir);
   // One reader per sensor file, each one sample ahead; the earliest goes next (ties: accel,
   // gyroscope, magnetometer, as merged_samples). Memory: three read blocks, whatever the length.
@@ -297,10 +322,13 @@ StreamCounts stream_samples(const std::string& dir,
   for (int k = 0; k < 3; ++k) {
     const std::string p = join_path(dir, names[k]);
     if (k > 0 && !regular_file_exists(p)) continue;
-    src[k].reader.emplace(CsvReader::from_file(p), kinds[k]);
+    src[k].reader.emplace(CsvReader::from_file(p), kinds[k], summary, options.strict);
     src[k].has = src[k].reader->next(src[k].next);
   }
-  if (!src[0].has) throw InputError(acc, 0, kNoAccelerometerRows);
+  if (!src[0].has) throw InputError(acc, 0, no_accelerometer_rows(summary));
+  std::optional<detail::SensorCheck> checks[3];
+  for (int k = 0; k < 3; ++k)
+    if (src[k].reader) checks[k].emplace(kinds[k], summary.gap_s);
   StreamCounts counts;
   counts.has_gyroscope = src[1].reader.has_value();
   counts.has_magnetometer = src[2].reader.has_value();
@@ -310,35 +338,43 @@ StreamCounts stream_samples(const std::string& dir,
       if (src[k].has && (best < 0 || src[k].next.t < src[best].next.t)) best = k;
     if (best < 0) break;
     on_sample(src[best].next);
+    checks[best]->add(src[best].next.t, src[best].next.v);
     ++counts.samples[best];
     src[best].has = src[best].reader->next(src[best].next);
   }
+  for (auto& c : checks)
+    if (c) c->finish(summary);
   return counts;
 }
 
-Trace read_trace(const std::string& dir) {
+Trace read_trace(const std::string& dir, const ReadOptions& options) {
+  InputSummary local;
+  InputSummary& summary = options.summary != nullptr ? *options.summary : local;
+  summary.clear();
+  const bool strict = options.strict;
   const std::string acc = checked_accelerometer_path(dir);
   Trace t;
   t.path = dir;
   t.meta = read_meta(dir);
-  t.accelerometer = read_sensor(acc, SensorKind::accelerometer);
+  t.accelerometer = read_sensor(acc, SensorKind::accelerometer, summary, strict);
   if (t.accelerometer.empty()) {
-    throw InputError(acc, 0, kNoAccelerometerRows);
+    throw InputError(acc, 0, no_accelerometer_rows(summary));
   }
   if (const std::string p = join_path(dir, "gyroscope.csv"); regular_file_exists(p)) {
-    t.gyroscope = read_sensor(p, SensorKind::gyroscope);
+    t.gyroscope = read_sensor(p, SensorKind::gyroscope, summary, strict);
   }
   if (const std::string p = join_path(dir, "magnetometer.csv"); regular_file_exists(p)) {
-    t.magnetometer = read_sensor(p, SensorKind::magnetometer);
+    t.magnetometer = read_sensor(p, SensorKind::magnetometer, summary, strict);
   }
   if (const std::string p = join_path(dir, "truth.csv"); regular_file_exists(p)) {
-    t.truth = read_truth(p);
+    t.truth = read_truth(p, summary, strict);
     t.has_truth = true;
   }
   if (const std::string p = join_path(dir, "steps.csv"); regular_file_exists(p)) {
-    t.steps = read_steps(p);
+    t.steps = read_steps(p, summary, strict);
     t.has_steps = true;
   }
+  detail::check_trace(t, summary);
   return t;
 }
 

@@ -62,10 +62,13 @@ class TempDir {
 
 const std::string kAcc = "t,x,y,z\n0,0.1,0.2,9.8\n0.01,0.2,0.3,9.7\n0.02,0.3,0.4,9.6\n";
 
-/// Runs read_trace and returns the InputError it must throw.
+/// Runs read_trace with --strict and returns the InputError it must throw (without strict,
+/// bad rows are counted: bad_input_test.cpp).
 InputError read_error(const std::string& dir) {
   try {
-    (void)io::read_trace(dir);
+    io::ReadOptions strict;
+    strict.strict = true;
+    (void)io::read_trace(dir, strict);
   } catch (const InputError& e) {
     return e;
   }
@@ -198,8 +201,10 @@ TEST(Csv, ParseDouble) {
 
 TEST(Csv, StreamingReaderOneRowAtATime) {
   std::istringstream in("\xEF\xBB\xBFt,x,y,z\r\n0,1,2,3\r\n0.5,4,5,6");  // BOM, CRLF, no final NL
+  walkcompass::io::InputSummary summary;
   walkcompass::io::detail::SampleReader r(
-      walkcompass::io::detail::CsvReader::from_stream("<stdin>", in), SensorKind::gyroscope);
+      walkcompass::io::detail::CsvReader::from_stream("<stdin>", in), SensorKind::gyroscope,
+      summary, /*strict=*/false);
   SensorSample s;
   ASSERT_TRUE(r.next(s));
   EXPECT_EQ(s.kind, SensorKind::gyroscope);
@@ -215,8 +220,10 @@ TEST(Csv, StreamingReaderOneRowAtATime) {
 
 TEST(Csv, StreamingReaderReportsLine) {
   std::istringstream in("t,x,y,z\n0,1,2,3\n0.1,1,oops,3\n");
+  walkcompass::io::InputSummary summary;
   walkcompass::io::detail::SampleReader r(
-      walkcompass::io::detail::CsvReader::from_stream("<stdin>", in), SensorKind::accelerometer);
+      walkcompass::io::detail::CsvReader::from_stream("<stdin>", in), SensorKind::accelerometer,
+      summary, /*strict=*/true);
   SensorSample s;
   ASSERT_TRUE(r.next(s));
   try {
@@ -265,11 +272,19 @@ TEST(ReadTrace, CrlfBomNoFinalNewlineEqualTimesAndBlanks) {
   d.write("gyroscope.csv", "t,x,y,z\n0,1,2,3\n\n\n");  // trailing blank lines are fine
   d.write("steps.csv", "\xEF\xBB\xBFt\r\n0.5\r\n0.5\r\n");
   d.write("truth.csv", "t,walk_heading_deg,valid\r\n0,10,1\r\n0.1,20,0");
-  const Trace t = io::read_trace(d.str());
-  ASSERT_EQ(t.accelerometer.size(), 4U);
-  EXPECT_EQ(t.accelerometer[2].t, 0.5);
-  EXPECT_EQ(t.accelerometer[2].v, Vec3(-1e-3, 2, 3.25));
-  EXPECT_EQ(t.accelerometer[3].t, 1.0);
+  io::InputSummary summary;
+  io::ReadOptions opt;
+  opt.summary = &summary;
+  const Trace t = io::read_trace(d.str(), opt);
+  // The repeated accelerometer time (line 3) is rejected and counted; equal steps are fine.
+  ASSERT_EQ(t.accelerometer.size(), 3U);
+  EXPECT_EQ(t.accelerometer[1].t, 0.5);
+  EXPECT_EQ(t.accelerometer[1].v, Vec3(-1e-3, 2, 3.25));
+  EXPECT_EQ(t.accelerometer[2].t, 1.0);
+  ASSERT_NE(summary.find("accelerometer"), nullptr);
+  EXPECT_EQ(summary.find("accelerometer")->rejected, 1U);
+  EXPECT_EQ(summary.find("accelerometer")->reasons.at(0).reason, "duplicated timestamp");
+  EXPECT_EQ(summary.find("accelerometer")->reasons.at(0).lines, std::vector<std::size_t>{3});
   EXPECT_EQ(t.gyroscope.size(), 1U);
   ASSERT_EQ(t.steps.size(), 2U);
   ASSERT_EQ(t.truth.size(), 2U);
@@ -737,3 +752,288 @@ TEST(Sample, CommittedSampleReads) {
   }
 }
 #endif
+
+// ---- bad input matrix (docs/bad-input.md): counted by default, an error with --strict --------
+
+namespace {
+
+struct Read {
+  Trace trace;
+  io::InputSummary summary;
+};
+
+/// read_trace without strict, with its summary.
+Read read_counting(const std::string& dir) {
+  Read r;
+  io::ReadOptions o;
+  o.summary = &r.summary;
+  r.trace = io::read_trace(dir, o);
+  return r;
+}
+
+/// The one reason `stream` rejected rows for; checks its count, first lines and that
+/// read = used + rejected.
+void expect_rejected(const io::InputSummary& s, const std::string& stream, const std::string& reason,
+                     std::size_t count, const std::vector<std::size_t>& lines) {
+  const io::StreamSummary* st = s.find(stream);
+  ASSERT_NE(st, nullptr) << stream;
+  EXPECT_EQ(st->read, st->used + st->rejected);
+  EXPECT_EQ(st->rejected, count);
+  ASSERT_EQ(st->reasons.size(), 1U) << st->reasons.front().reason;
+  EXPECT_EQ(st->reasons[0].reason, reason) << st->reasons[0].example;
+  EXPECT_EQ(st->reasons[0].count, count);
+  EXPECT_EQ(st->reasons[0].lines, lines);
+}
+
+bool has_warning(const io::InputSummary& s, const std::string& needle) {
+  return std::any_of(s.warnings.begin(), s.warnings.end(),
+                     [&](const std::string& w) { return w.find(needle) != std::string::npos; });
+}
+
+/// n accelerometer rows at `rate` Hz from t0: "t,0.1,0.2,9.8".
+std::string acc_rows(double t0, int n, double rate) {
+  std::string s;
+  for (int i = 0; i < n; ++i) {
+    s += std::to_string(t0 + i / rate) + ",0.1,0.2,9.8\n";
+  }
+  return s;
+}
+
+/// One bad-row case: `text` written as `file` (beside kAcc when it is not the accelerometer).
+/// Without strict, `kept` samples of that sensor remain and `count` rows are rejected for
+/// `reason`, the first at `lines`; with strict the read fails at lines[0] saying `needle`.
+struct BadRows {
+  std::string file;
+  std::string text;
+  std::size_t kept;
+  std::string reason;
+  std::size_t count;
+  std::vector<std::size_t> lines;
+  std::string needle;
+};
+
+void expect_bad_rows(const BadRows& c) {
+  TempDir d;
+  if (c.file != "accelerometer.csv") d.write("accelerometer.csv", kAcc);
+  d.write(c.file, c.text);
+  const Read r = read_counting(d.str());
+  const std::string stream = c.file.substr(0, c.file.find('.'));
+  const auto& v = stream == "gyroscope"      ? r.trace.gyroscope
+                  : stream == "magnetometer" ? r.trace.magnetometer
+                                             : r.trace.accelerometer;
+  EXPECT_EQ(v.size(), c.kept);
+  expect_rejected(r.summary, stream, c.reason, c.count, c.lines);
+  expect_error(read_error(d.str()), d.file(c.file), c.lines.front(), c.needle);
+}
+
+}  // namespace
+
+TEST(BadInput, EmptyFileIsAnErrorEvenWithoutStrict) {
+  TempDir d;
+  d.write("accelerometer.csv", "");
+  EXPECT_THROW((void)read_counting(d.str()), InputError);
+  expect_error(read_error(d.str()), d.file("accelerometer.csv"), 0, "empty file");
+}
+
+TEST(BadInput, HeaderOnlyIsAnErrorEvenWithoutStrict) {
+  TempDir d;
+  d.write("accelerometer.csv", "t,x,y,z\n");
+  try {
+    (void)read_counting(d.str());
+    FAIL() << "no throw";
+  } catch (const InputError& e) {
+    expect_error(e, d.file("accelerometer.csv"), 0, "header only");
+  }
+  // A header-only gyroscope is no gyroscope.
+  d.write("accelerometer.csv", kAcc);
+  d.write("gyroscope.csv", "t,x,y,z\n");
+  EXPECT_TRUE(read_counting(d.str()).trace.gyroscope.empty());
+}
+
+TEST(BadInput, EveryRowRejectedIsAnError) {
+  TempDir d;
+  d.write("accelerometer.csv", "t,x,y,z\nnan,1,2,3\n0.1,x,2,3\n");
+  try {
+    (void)read_counting(d.str());
+    FAIL() << "no throw";
+  } catch (const InputError& e) {
+    expect_error(e, d.file("accelerometer.csv"), 0, "all 2 rows of accelerometer.csv were rejected");
+  }
+}
+
+TEST(BadInput, TruncatedLastLine) {
+  expect_bad_rows({"accelerometer.csv", "t,x,y,z\n0,1,2,3\n0.01,1,2,3\n0.02,1,2", 2,
+                   "truncated last line", 1, {4}, "expected 4 fields"});
+  // A complete last line without a line end is fine.
+  TempDir d;
+  d.write("accelerometer.csv", "t,x,y,z\n0,1,2,3\n0.01,1,2,3");
+  EXPECT_EQ(read_counting(d.str()).summary.rejected(), 0U);
+}
+
+TEST(BadInput, BomAndCrlfAreAccepted) {
+  TempDir d;
+  d.write("accelerometer.csv", "\xEF\xBB\xBFt,x,y,z\r\n0,1,2,3\r\n0.01,1,2,3\r\n");
+  d.write("gyroscope.csv", "\xEF\xBB\xBFt,x,y,z\r\n0,1,2,3\r\n");
+  const Read r = read_counting(d.str());
+  EXPECT_EQ(r.trace.accelerometer.size(), 2U);
+  EXPECT_EQ(r.trace.gyroscope.size(), 1U);
+  EXPECT_EQ(r.summary.rejected(), 0U);
+  EXPECT_EQ(r.summary.find("accelerometer")->used, 2U);
+}
+
+TEST(BadInput, DecimalCommasInTheCommaSeparatedTraceAreRejectedWithAHint) {
+  // "0,5" makes two fields: never read as 0.5, never silently as two numbers.
+  expect_bad_rows({"accelerometer.csv", "t,x,y,z\n0,1,2,3\n0,01,1,2,3\n0,02,1,2,3\n", 1,
+                   "wrong field count", 2, {3, 4}, "decimal commas?"});
+  // A semicolon-separated file is refused as a whole, saying why.
+  TempDir d;
+  d.write("accelerometer.csv", "t;x;y;z\n0;1;2;3\n");
+  expect_error(read_error(d.str()), d.file("accelerometer.csv"), 1, "separated by ';' or tabs");
+}
+
+TEST(BadInput, ExtraColumns) {
+  expect_bad_rows({"accelerometer.csv", "t,x,y,z\n0,1,2,3\n0.01,1,2,3,4\n0.02,1,2,3\n", 2,
+                   "wrong field count", 1, {3}, "found 5"});
+  TempDir d;
+  d.write("accelerometer.csv", "t,x,y,z,w\n0,1,2,3,4\n");  // in the header: the file is wrong
+  EXPECT_THROW((void)read_counting(d.str()), InputError);
+}
+
+TEST(BadInput, MissingColumns) {
+  expect_bad_rows({"accelerometer.csv", "t,x,y,z\n0,1,2,3\n0.01,1,2\n0.02,1\n0.03,1,2,3\n", 2,
+                   "wrong field count", 2, {3, 4}, "found 3"});
+  TempDir d;
+  d.write("accelerometer.csv", "t,x,y\n0,1,2\n");
+  EXPECT_THROW((void)read_counting(d.str()), InputError);
+}
+
+TEST(BadInput, NaN) {
+  expect_bad_rows({"gyroscope.csv", "t,x,y,z\n0,1,2,3\n0.01,NaN,2,3\n0.02,1,nan,3\n0.03,1,2,3\n", 2,
+                   "non-finite value", 2, {3, 4}, "non-finite value 'NaN'"});
+}
+
+TEST(BadInput, Inf) {
+  expect_bad_rows({"accelerometer.csv",
+                   "t,x,y,z\n0,1,2,3\n0.01,1,2,inf\n0.02,-Infinity,2,3\n0.03,1,2,3\n", 2,
+                   "non-finite value", 2, {3, 4}, "non-finite value 'inf'"});
+}
+
+TEST(BadInput, FirstFiveLineNumbersAndTheCount) {
+  TempDir d;
+  std::string acc = "t,x,y,z\n0,1,2,3\n";
+  for (int i = 1; i <= 8; ++i) acc += "0." + std::to_string(i) + ",1,oops,3\n";
+  acc += "1,1,2,3\n";
+  d.write("accelerometer.csv", acc);
+  const Read r = read_counting(d.str());
+  expect_rejected(r.summary, "accelerometer", "malformed number", 8, {3, 4, 5, 6, 7});
+  std::ostringstream out;
+  io::print_summary(out, r.summary, "> ");
+  EXPECT_NE(out.str().find("> accelerometer: read 10, used 2, rejected 8"), std::string::npos)
+      << out.str();
+  EXPECT_NE(out.str().find("8 x malformed number, lines 3, 4, 5, 6, 7, ...: malformed number "
+                           "'oops' in column 'y'"),
+            std::string::npos)
+      << out.str();
+}
+
+TEST(BadInput, OutOfOrder) {
+  expect_bad_rows({"accelerometer.csv", "t,x,y,z\n0,1,2,3\n0.02,1,2,3\n0.01,1,2,3\n0.03,1,2,3\n",
+                   3, "time goes backwards", 1, {4}, "time goes backwards"});
+}
+
+TEST(BadInput, DuplicatedTimestampsKeepTheFirst) {
+  expect_bad_rows({"magnetometer.csv",
+                   "t,x,y,z\n0,1,2,3\n0.01,1,2,3\n0.01,7,7,7\n0.02,1,2,3\n", 3,
+                   "duplicated timestamp", 1, {4}, "duplicated timestamp"});
+  TempDir d;
+  d.write("accelerometer.csv", "t,x,y,z\n0,1,2,3\n0,7,7,7\n");
+  EXPECT_EQ(read_counting(d.str()).trace.accelerometer.at(0).v, Vec3(1, 2, 3));  // the first
+}
+
+TEST(BadInput, BlankLineInTheMiddleIsCounted) {
+  expect_bad_rows({"accelerometer.csv", "t,x,y,z\n0,1,2,3\n\n0.01,1,2,3\n", 2, "blank line", 1,
+                   {3}, "empty line in the middle"});
+}
+
+TEST(BadInput, TruthAndStepsRowsAreCountedToo) {
+  TempDir d;
+  d.write("accelerometer.csv", kAcc);
+  d.write("truth.csv", "t,walk_heading_deg,valid\n0,1,1\n0.1,1,2\n0.2,x,1\n0.3,1,0\n");
+  d.write("steps.csv", "t\n1\n0.5\n2\n");
+  const Read r = read_counting(d.str());
+  EXPECT_EQ(r.trace.truth.size(), 2U);
+  EXPECT_EQ(r.trace.steps.size(), 2U);
+  EXPECT_EQ(r.summary.find("truth")->rejected, 2U);
+  expect_rejected(r.summary, "steps", "time goes backwards", 1, {3});
+}
+
+TEST(BadInput, GapLongerThanASecondIsWarned) {
+  TempDir d;
+  d.write("accelerometer.csv", "t,x,y,z\n" + acc_rows(0, 200, 100) + acc_rows(4.5, 200, 100));
+  const Read r = read_counting(d.str());
+  EXPECT_EQ(r.summary.rejected(), 0U);
+  EXPECT_TRUE(has_warning(r.summary, "accelerometer: 1 gap longer than 1 s (largest 2.51 s), "
+                                     "after t = 1.99 s"))
+      << (r.summary.warnings.empty() ? "" : r.summary.warnings[0]);
+}
+
+TEST(BadInput, RateChangeIsWarned) {
+  TempDir d;
+  d.write("accelerometer.csv", "t,x,y,z\n" + acc_rows(0, 600, 100) + acc_rows(6, 600, 50));
+  const Read r = read_counting(d.str());
+  EXPECT_TRUE(has_warning(r.summary, "accelerometer: sampling rate changes 1 time"))
+      << (r.summary.warnings.empty() ? "" : r.summary.warnings[0]);
+  EXPECT_TRUE(has_warning(r.summary, "100 Hz -> 50 Hz after t = 5.12 s"))
+      << (r.summary.warnings.empty() ? "" : r.summary.warnings[0]);
+  // Steady rate: no warning.
+  d.write("accelerometer.csv", "t,x,y,z\n" + acc_rows(0, 1200, 100));
+  EXPECT_TRUE(read_counting(d.str()).summary.warnings.empty());
+}
+
+TEST(BadInput, ClockJumpBackIsWarnedAndItsRowsCounted) {
+  TempDir d;
+  d.write("accelerometer.csv",
+          "t,x,y,z\n" + acc_rows(10, 100, 100) + acc_rows(2, 3, 100) + acc_rows(11, 10, 100));
+  const Read r = read_counting(d.str());
+  EXPECT_EQ(r.trace.accelerometer.size(), 110U);
+  expect_rejected(r.summary, "accelerometer", "time goes backwards", 3, {102, 103, 104});
+  EXPECT_TRUE(has_warning(r.summary, "accelerometer: clock jumps back by 8.99 s at "))
+      << (r.summary.warnings.empty() ? "" : r.summary.warnings[0]);
+  EXPECT_EQ(std::count_if(r.summary.warnings.begin(), r.summary.warnings.end(),
+                          [](const std::string& w) { return w.find("clock jumps") != std::string::npos; }),
+            1);
+}
+
+TEST(BadInput, SaturationIsWarned) {
+  TempDir d;
+  std::string acc = "t,x,y,z\n";
+  for (int i = 0; i < 300; ++i) {
+    const double z = (i % 50 < 3) ? 19.6133 : 9.8 + 0.01 * (i % 7);  // clips at +2 g, 6 runs of 3
+    acc += std::to_string(i / 100.0) + ",0.1,0.2," + std::to_string(z) + "\n";
+  }
+  d.write("accelerometer.csv", acc);
+  const Read r = read_counting(d.str());
+  EXPECT_TRUE(has_warning(r.summary, "accelerometer z saturated: 18 samples at 19.6133 m/s^2 in 6 "
+                                     "runs (longest 3)"))
+      << (r.summary.warnings.empty() ? "" : r.summary.warnings[0]);
+  // A phone at rest repeats its values too, far below any range: not saturation.
+  d.write("accelerometer.csv", "t,x,y,z\n" + acc_rows(0, 300, 100));
+  EXPECT_TRUE(read_counting(d.str()).summary.warnings.empty());
+}
+
+TEST(BadInput, StreamSamplesCountsAndWarnsLikeReadTrace) {
+  TempDir d;
+  d.write("accelerometer.csv", "t,x,y,z\n" + acc_rows(0, 200, 100) + "x,1,2,3\n" +
+                                   acc_rows(4.5, 200, 100));
+  io::InputSummary s;
+  io::ReadOptions o;
+  o.summary = &s;
+  std::size_t n = 0;
+  const auto counts = io::stream_samples(d.str(), [&](const SensorSample&) { ++n; }, o);
+  EXPECT_EQ(n, 400U);
+  EXPECT_EQ(counts.samples[0], 400U);
+  expect_rejected(s, "accelerometer", "malformed number", 1, {202});
+  EXPECT_TRUE(has_warning(s, "1 gap longer than 1 s"));
+  o.strict = true;
+  EXPECT_THROW((void)io::stream_samples(d.str(), [](const SensorSample&) {}, o), InputError);
+}

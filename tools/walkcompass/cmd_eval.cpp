@@ -5,6 +5,7 @@
 #include <filesystem>
 #include <fstream>
 #include <iostream>
+#include <map>
 #include <memory>
 #include <set>
 #include <string>
@@ -15,6 +16,7 @@
 #include "walkcompass/estimator.hpp"
 #include "walkcompass/eval/evaluate.hpp"
 #include "walkcompass/io/input_error.hpp"
+#include "walkcompass/io/recording.hpp"
 #include "walkcompass/io/trace_io.hpp"
 
 namespace walkcompass::cli {
@@ -29,7 +31,59 @@ struct EvalOptions {
   bool per_trace = false;
   bool by_os = false;
   bool no_events_in_json = false;
+  bool strict = false;
+  std::vector<std::string> drop_sensors;  ///< "gyroscope", "magnetometer": ignored when read
 };
+
+/// One recording to evaluate: a walkcompass trace directory (native) or any other recording
+/// read_recording detects (raw: converted on reading, truth from the format's waypoints).
+struct EvalInput {
+  std::string path;
+  bool native = true;
+};
+
+/// Every recording at or below `root`: trace directories, and raw recordings (directories or
+/// .txt/.csv files that detect_format recognises; not looked into further).
+void find_recordings(const std::string& root, std::map<std::string, bool>& out) {
+  namespace fs = std::filesystem;
+  const io::RecordingFormat top = io::detect_format(root);
+  if (top != io::RecordingFormat::unknown && top != io::RecordingFormat::walkcompass) {
+    out[root] = false;
+    return;
+  }
+  if (!fs::is_directory(root)) throw InputError(root, 0, "not a recording walkcompass can read");
+  for (auto& d : io::find_traces(root)) out[d] = true;
+  std::error_code ec;
+  fs::recursive_directory_iterator it(root, fs::directory_options::skip_permission_denied, ec);
+  for (const fs::recursive_directory_iterator end; !ec && it != end; it.increment(ec)) {
+    std::error_code ec2;
+    const std::string p = it->path().string();
+    if (it->is_directory(ec2)) {
+      const io::RecordingFormat f = io::detect_format(p);
+      if (f == io::RecordingFormat::unknown) continue;
+      it.disable_recursion_pending();  // a recording: its files are its own
+      if (f != io::RecordingFormat::walkcompass) out[p] = false;
+    } else if (const auto ext = it->path().extension(); ext == ".txt" || ext == ".csv") {
+      const io::RecordingFormat f = io::detect_format(p);
+      if (f == io::RecordingFormat::ms_ilc || f == io::RecordingFormat::ipin ||
+          f == io::RecordingFormat::phyphox_raw)
+        out[p] = false;
+    }
+  }
+}
+
+/// Reads one recording for the evaluation (the sensors in `o.drop_sensors` removed).
+Trace load_trace(const EvalInput& in, const EvalOptions& o, io::InputSummary& summary) {
+  io::ReadOptions ro;
+  ro.strict = o.strict;
+  ro.summary = &summary;
+  Trace trace = in.native ? io::read_trace(in.path, ro) : io::read_recording(in.path, ro);
+  for (const auto& d : o.drop_sensors) {
+    if (d == "gyroscope") trace.gyroscope.clear();
+    if (d == "magnetometer") trace.magnetometer.clear();
+  }
+  return trace;
+}
 
 void run_eval(const EvalOptions& o) {
   namespace fs = std::filesystem;
@@ -39,8 +93,9 @@ void run_eval(const EvalOptions& o) {
   report.method = o.est.method;
   report.placement_forced = o.placement_from_meta || o.est.placement == "meta";
 
-  // Collect trace directories (each corpus argument may be a corpus, a dataset or one trace).
-  std::set<std::string> dirs;
+  // Collect the recordings (each argument may be a corpus, a dataset, one trace or one raw
+  // recording, or a folder of raw recordings).
+  std::map<std::string, bool> found;  // path -> native
   bool bad_argument = false;
   for (const auto& root : o.corpus) {
     std::error_code ec;
@@ -50,29 +105,46 @@ void run_eval(const EvalOptions& o) {
       continue;
     }
     try {
-      for (auto& d : io::find_traces(root)) dirs.insert(std::move(d));
+      find_recordings(root, found);
     } catch (const std::exception& e) {
       std::cerr << "walkcompass eval: error: " << root << ": " << e.what() << '\n';
       bad_argument = true;
     }
   }
+  std::vector<EvalInput> inputs;
+  for (const auto& [path, native] : found) inputs.push_back({path, native});
 
   std::size_t filtered_out = 0;
   std::size_t no_truth = 0;
-  for (const auto& dir : dirs) {
+  io::InputSummary totals;
+  std::size_t with_rejections = 0, warnings = 0;
+  for (const auto& in : inputs) {
+    const std::string& dir = in.path;
     if (!o.filter.empty() && dir.find(o.filter) == std::string::npos) {
       ++filtered_out;
       continue;
     }
     const fs::path p(dir);
     std::error_code ec;
-    if (!fs::exists(p / "truth.csv", ec) && !fs::exists(p / "steps.csv", ec)) {
+    if (in.native && !fs::exists(p / "truth.csv", ec) && !fs::exists(p / "steps.csv", ec)) {
       ++no_truth;
       report.skipped.emplace_back(dir, "no truth.csv or steps.csv");
       continue;
     }
+    io::InputSummary summary;
     try {
-      const Trace trace = io::read_trace(dir);
+      const Trace trace = load_trace(in, o, summary);
+      totals.add_counts(summary);
+      if (summary.rejected() > 0) {
+        ++with_rejections;
+        print_input_summary("walkcompass eval: ", dir, summary);
+      }
+      warnings += summary.warnings.size();
+      if (!trace.has_truth && !trace.has_steps) {
+        ++no_truth;
+        report.skipped.emplace_back(dir, "no truth or reference steps in the recording");
+        continue;
+      }
       EstimatorOptions eo = o.est;
       if (o.placement_from_meta) eo.placement = "meta";
       const EstimatorSettings settings = make_settings(eo, trace.meta);
@@ -94,7 +166,9 @@ void run_eval(const EvalOptions& o) {
 
   std::ostream& out = std::cout;
   out << "# walkcompass eval (local direction method: " << o.est.method
-      << (o.placement_from_meta ? "; placement forced from meta.json" : "") << ")\n\n";
+      << (o.placement_from_meta ? "; placement forced from meta.json" : "");
+  for (const auto& d : o.drop_sensors) out << "; " << d << " dropped";
+  out << ")\n\n";
   out << "## Local walking direction\n\n";
   eval::print_local_table(out, report.groups, report.settings);
   out << "\n## Step detection\n\n";
@@ -122,7 +196,12 @@ void run_eval(const EvalOptions& o) {
 
   const double secs =
       std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
-  std::cerr << "walkcompass eval: " << dirs.size() << " trace directories found; "
+  io::print_summary(std::cerr, totals, "walkcompass eval: input, all recordings: ");
+  std::cerr << "walkcompass eval: input: " << with_rejections
+            << " recording(s) with rejected rows (listed above), " << warnings
+            << " warning(s) (gaps, rate changes, clock jumps, saturation: walkcompass info or run "
+               "lists them)\n";
+  std::cerr << "walkcompass eval: " << inputs.size() << " recordings found; "
             << report.traces.size() << " evaluated, " << report.failed.size() << " failed to read";
   if (no_truth > 0) std::cerr << ", " << no_truth << " skipped (no truth.csv or steps.csv)";
   if (filtered_out > 0) std::cerr << ", " << filtered_out << " not matching --filter";
@@ -147,7 +226,9 @@ void register_eval(CLI::App& app) {
       "horizontal acceleration with the sign from the truth; device y axis for the palm), "
       "step detection against steps.csv (precision, recall, F1, timing) and the placement "
       "classifier's confusion matrix against meta.json.");
-  sub->add_option("CORPUS", opts->corpus, "corpus, dataset or trace directories")
+  sub->add_option("CORPUS", opts->corpus,
+                  "corpus, dataset or trace directories, raw recordings (any format 'run' reads;\n"
+                  "truth from the format's waypoints where it has them), or folders of them")
       ->required()
       ->check(CLI::ExistingPath);
   sub->add_option("--json", opts->json, "also write every number (per group, per trace, per "
@@ -161,6 +242,11 @@ void register_eval(CLI::App& app) {
   sub->add_flag("--by-os", opts->by_os, "also split the groups by meta.json's os");
   sub->add_flag("--json-no-events", opts->no_events_in_json,
                 "leave the per-event error lists out of the JSON file");
+  sub->add_option("--drop-sensor", opts->drop_sensors,
+                  "ignore this sensor of every recording (gyroscope: degraded mode; magnetometer:\n"
+                  "no heading), to measure what it costs; may be repeated")
+      ->check(CLI::IsMember({"gyroscope", "magnetometer"}));
+  add_strict_option(*sub, opts->strict);
   sub->callback([opts] { run_eval(*opts); });
 }
 

@@ -160,6 +160,7 @@ void register_hwa(CLI::App& app) {
     std::string fit_user = "Guillaume";
     bool by_detail = false;
     EstimatorOptions est;
+    bool strict = false;
   };
   auto args = std::make_shared<Args>();
   cmd->add_option("CORPUS", args->corpus, "trace directories or folders containing them")
@@ -172,7 +173,9 @@ void register_hwa(CLI::App& app) {
                 "group by meta.json's placement_detail too (e.g. pocket/FrontPocket, "
                 "pocket/BackPocket)");
   add_estimator_options(*cmd, args->est);
+  add_strict_option(*cmd, args->strict);
   cmd->callback([args] {
+    io::InputSummary totals;
     std::map<Key, Profile> profiles;
     std::map<std::pair<std::string, std::string>, SignStats> signs;
     // Per-step error of each candidate rule (degrees), before any median filter.
@@ -180,7 +183,13 @@ void register_hwa(CLI::App& app) {
     std::size_t used = 0;
     for (const auto& root : args->corpus)
       for (const auto& dir : io::find_traces(root)) {
-        const Trace trace = io::read_trace(dir);
+        io::InputSummary summary;
+        io::ReadOptions ro;
+        ro.strict = args->strict;
+        ro.summary = &summary;
+        const Trace trace = io::read_trace(dir, ro);
+        totals.add_counts(summary);
+        if (summary.rejected() > 0) print_input_summary("walkcompass hwa: ", dir, summary);
         if (!trace.has_truth || trace.truth.empty() || !trace.truth.front().local) continue;
         EstimatorOptions o = args->est;
         if (o.placement == "auto") o.placement = "meta";  // analysis of KNOWN placements
@@ -365,6 +374,7 @@ void register_hwa(CLI::App& app) {
                        << "): step-periodic forward profiles, 20 bins over phase [0, 1).\n"
                        << table.str();
     std::cerr << "walkcompass hwa: templates in " << inc << '\n';
+    io::print_summary(std::cerr, totals, "walkcompass hwa: input, all traces: ");
   });
 }
 

@@ -10,6 +10,7 @@
 #include <vector>
 
 #include "commands.hpp"
+#include "options.hpp"
 #include "walkcompass/io/recording.hpp"
 
 namespace walkcompass::cli {
@@ -283,6 +284,7 @@ void register_info(CLI::App& app) {
   struct Args {
     std::string path;
     std::string format = "auto";
+    bool strict = false;
   };
   auto args = std::make_shared<Args>();
   cmd->add_option("PATH", args->path, "recording: a directory or a file")->required();
@@ -290,10 +292,14 @@ void register_info(CLI::App& app) {
   for (const auto f : io::recording_formats()) names += "|" + std::string(io::to_string(f));
   cmd->add_option("--format", args->format, "read as this format instead of detecting it: " + names)
       ->capture_default_str();
+  add_strict_option(*cmd, args->strict);
   cmd->callback([args] {
     io::ReadOptions opt;
     io::ReadReport report;
+    io::InputSummary summary;
     opt.report = &report;
+    opt.strict = args->strict;
+    opt.summary = &summary;
     if (args->format != "auto") {
       const auto f = io::recording_format_from_string(args->format);
       if (!f) throw CLI::ValidationError("--format", "unknown format '" + args->format + "'");
@@ -355,6 +361,8 @@ void register_info(CLI::App& app) {
     if (warn.empty()) o << " nothing found";
     o << '\n';
     for (const auto& w : warn) o << "  " << w << '\n';
+    o.flush();
+    print_input_summary("walkcompass: ", args->path, summary);
   });
 }
 

@@ -38,6 +38,7 @@ void register_run(CLI::App& app) {
     std::string trace;
     std::string output = "-";
     EstimatorOptions est;
+    bool strict = false;
   };
   auto args = std::make_shared<Args>();
   cmd->add_option("TRACE", args->trace,
@@ -48,17 +49,29 @@ void register_run(CLI::App& app) {
   cmd->add_option("-o,--output", args->output, "output CSV file ('-' = standard output)")
       ->capture_default_str();
   add_estimator_options(*cmd, args->est);
+  add_strict_option(*cmd, args->strict);
+  cmd->footer(
+      "Bad input (docs/bad-input.md): rows that cannot be used are skipped and counted; the run\n"
+      "ends with a summary on stderr (rows read, used, rejected per sensor, with the reasons and\n"
+      "the first line numbers; gaps, rate changes, clock jumps, saturation). A gap longer than 1 s\n"
+      "resets the estimator (said on stderr with its time; flag 4 on the next step). Without a\n"
+      "gyroscope the estimate is degraded (flag 2); without a magnetometer heading_deg is empty.\n"
+      "A phone that never walks gives the header only and 'no steps found' on stderr (exit 0).\n"
+      "Exit codes: 0 done, 2 bad input (missing or empty file, bad header, --strict rejection).");
   cmd->callback([args] {
     // A native trace directory is streamed (memory independent of its length); other formats
     // are read whole by their reader, converted, then run the same way.
     const bool native = io::detect_format(args->trace) == io::RecordingFormat::walkcompass;
     io::ReadReport report;
+    io::InputSummary summary;
+    io::ReadOptions ropts;
+    ropts.strict = args->strict;
+    ropts.summary = &summary;
     Trace trace;
     if (native) {
       trace.meta = io::read_meta(args->trace);
       std::cerr << "walkcompass: " << args->trace << ": walkcompass trace (streamed)\n";
     } else {
-      io::ReadOptions ropts;
       ropts.report = &report;
       trace = io::read_recording(args->trace, ropts);
       std::cerr << "walkcompass: " << args->trace << ": " << io::to_string(report.format)
@@ -88,32 +101,47 @@ void register_run(CLI::App& app) {
         ++placements[e.placement];
       }
     };
+    std::size_t gaps_said = 0;
     auto push = [&](const SensorSample& s) {
       est.push(s);
+      if (est.gap_resets() != gaps_said) {
+        gaps_said = est.gap_resets();
+        std::cerr << "walkcompass: " << args->trace << ": " << to_string(s.kind) << " gap of "
+                  << est.last_gap_length() << " s before t = " << est.last_gap_t()
+                  << " s: estimator state reset\n";
+      }
       drain();
     };
     std::size_t counts[3] = {trace.accelerometer.size(), trace.gyroscope.size(),
                              trace.magnetometer.size()};
     if (native) {
-      const io::StreamCounts c = io::stream_samples(args->trace, push);
+      const io::StreamCounts c = io::stream_samples(args->trace, push, ropts);
       for (int k = 0; k < 3; ++k) counts[k] = c.samples[k];
     } else {
       for_each_merged(trace, push);
     }
     est.finish();
     drain();
+    print_input_summary("walkcompass: ", args->trace, summary);
     if (counts[1] == 0)
       std::cerr << "walkcompass: warning: " << args->trace
-                << " has no gyroscope: samples are not de-rotated (degraded accuracy)\n";
-    std::cerr << "walkcompass: " << args->trace << ": read " << counts[0] << " accelerometer, "
-              << counts[1] << " gyroscope, " << counts[2]
-              << " magnetometer samples; rejected " << est.rejected_samples()
-              << " (out of time order or not finite)\n";
+                << " has no gyroscope: degraded mode, gravity from the accelerometer alone and "
+                   "samples not de-rotated (flag 2; accuracy cost in docs/bad-input.md)\n";
+    if (counts[2] == 0)
+      std::cerr << "walkcompass: " << args->trace
+                << " has no magnetometer: local walking direction only (heading_deg empty)\n";
+    std::cerr << "walkcompass: " << args->trace << ": estimator used " << counts[0]
+              << " accelerometer, " << counts[1] << " gyroscope, " << counts[2]
+              << " magnetometer samples; ignored " << est.rejected_samples()
+              << " (out of time order or not finite); " << est.gap_resets()
+              << " reset(s) by a sensor gap\n";
     std::cerr << "walkcompass: " << steps << " heel strikes, " << with_estimate
               << " with a walking direction; placement:";
     for (auto [p, n] : placements) std::cerr << ' ' << to_string(p) << '=' << n;
     std::cerr << '\n';
-    if (steps == 0) std::cerr << "walkcompass: no steps were found (is the person walking?)\n";
+    if (steps == 0)
+      std::cerr << "walkcompass: no steps found (the phone never walked? only the header was "
+                   "written)\n";
   });
 }
 

@@ -41,6 +41,20 @@ void add_estimator_options(CLI::App& cmd, EstimatorOptions& o) {
                  "date of the recording, decimal year or YYYY-MM-DD (default: meta.json)");
 }
 
+void add_strict_option(CLI::App& cmd, bool& strict) {
+  cmd.add_flag("--strict", strict,
+               "stop at the first bad row (malformed or non-finite number, wrong number of\n"
+               "fields, truncated last line, time going backwards or repeated) with\n"
+               "FILE:LINE: what is wrong, exit code 2; by default such rows are skipped and\n"
+               "counted in the summary on stderr (docs/bad-input.md)");
+}
+
+void print_input_summary(std::string_view prefix, const std::string& path,
+                         const io::InputSummary& summary) {
+  const std::string p = std::string(prefix) + path + ": ";
+  io::print_summary(std::cerr, summary, p);
+}
+
 EstimatorSettings make_settings(const EstimatorOptions& o, const TraceMeta& meta, bool quiet) {
   EstimatorSettings s;
   if (auto src = north_source_from_string(o.north)) s.global.source = *src;

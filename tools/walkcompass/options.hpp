@@ -5,6 +5,7 @@
 #include <optional>
 #include <string>
 
+#include "walkcompass/io/input_summary.hpp"
 #include "walkcompass/settings.hpp"
 #include "walkcompass/trace.hpp"
 
@@ -25,5 +26,13 @@ void add_estimator_options(CLI::App& cmd, EstimatorOptions& o);
 /// from meta.json; `quiet` = false says on stderr when there is neither (magnetic north).
 EstimatorSettings make_settings(const EstimatorOptions& o, const TraceMeta& meta,
                                 bool quiet = true);
+
+/// The --strict flag of every command that reads input (docs/bad-input.md).
+void add_strict_option(CLI::App& cmd, bool& strict);
+/// The input summary of `path` on stderr, every line starting with `prefix` (e.g.
+/// "walkcompass: "): rows read, used, rejected per stream (with reasons and the first line
+/// numbers when some were rejected), then the warnings.
+void print_input_summary(std::string_view prefix, const std::string& path,
+                         const io::InputSummary& summary);
 
 }  // namespace walkcompass::cli

@@ -14,6 +14,7 @@
 #include <vector>
 
 #include "walkcompass/io/input_error.hpp"
+#include "walkcompass/io/input_summary.hpp"
 #include "walkcompass/trace.hpp"
 
 namespace walkcompass::io {
@@ -54,6 +55,15 @@ struct ReadOptions {
   std::optional<RecordingFormat> format;
   /// When set, filled with what was read and converted (cleared first).
   ReadReport* report = nullptr;
+  /// Bad rows (malformed or non-finite number, wrong number of fields, truncated last line,
+  /// time going backwards or repeated...) are counted in the summary and skipped; with `strict`
+  /// the first one throws InputError(file, line, message) instead. Problems of a file as a
+  /// whole (missing, empty, header only, wrong header, unknown format) always throw.
+  bool strict = false;
+  /// When set, filled with the rows read, used and rejected per stream, and the warnings (gaps
+  /// longer than summary->gap_s, rate changes, clock jumps, saturation); cleared first (gap_s
+  /// kept).
+  InputSummary* summary = nullptr;
 };
 
 /// Which format `path` (a directory or a file) is in, from the names of its files and their
@@ -61,9 +71,10 @@ struct ReadOptions {
 [[nodiscard]] RecordingFormat detect_format(const std::string& path);
 
 /// Reads a recording in any supported format into a Trace (walkcompass conventions). Throws
-/// InputError(file, line, message) for a missing path, an unrecognised format, or bad data
-/// (malformed number, wrong number of fields, unexpected units...). Nothing is dropped
-/// silently: what a reader drops, sorts or converts is listed in the report's notes.
+/// InputError(file, line, message) for a missing path, an unrecognised format, a file that is
+/// wrong as a whole (empty, header only, unexpected units...) and, with options.strict, for the
+/// first bad row. Nothing is dropped silently: a bad row is counted in options.summary, and what
+/// a reader drops, sorts or converts is listed in the report's notes.
 [[nodiscard]] Trace read_recording(const std::string& path, const ReadOptions& options = {});
 
 }  // namespace walkcompass::io

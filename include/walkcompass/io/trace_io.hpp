@@ -8,6 +8,7 @@
 #include <vector>
 
 #include "walkcompass/io/input_error.hpp"
+#include "walkcompass/io/recording.hpp"
 #include "walkcompass/step_event.hpp"
 #include "walkcompass/trace.hpp"
 
@@ -15,9 +16,13 @@ namespace walkcompass::io {
 
 /// Reads a trace directory: accelerometer.csv (required), gyroscope.csv, magnetometer.csv,
 /// truth.csv, steps.csv, meta.json (all optional). Throws InputError naming file and line for a
-/// missing file or column, a malformed number, NaN/Inf, or time going backwards. Nothing is
-/// dropped silently: a row is either used or the read fails.
-[[nodiscard]] Trace read_trace(const std::string& dir);
+/// missing file or column, an empty or header-only accelerometer.csv, malformed meta.json and,
+/// with options.strict, the first bad row. Without strict a bad row (malformed number, NaN/Inf,
+/// wrong field count, truncated last line, time going backwards, a sensor time equal to the
+/// previous one) is skipped and counted in options.summary, with the warnings (gaps, rate
+/// changes, clock jumps, saturation). Nothing is dropped silently. options.format and
+/// options.report are not used.
+[[nodiscard]] Trace read_trace(const std::string& dir, const ReadOptions& options = {});
 
 /// What stream_samples read.
 struct StreamCounts {
@@ -28,9 +33,11 @@ struct StreamCounts {
 
 /// Streams the sensor samples of a trace directory in merged time order (the order of
 /// merged_samples), one at a time, without holding the trace: memory stays the same whatever its
-/// length. Same checks and errors as read_trace (sensor files only; meta.json with read_meta).
+/// length. Same checks, counts, warnings and errors as read_trace (sensor files only; meta.json
+/// with read_meta); options.summary is complete when it returns.
 StreamCounts stream_samples(const std::string& dir,
-                            const std::function<void(const SensorSample&)>& on_sample);
+                            const std::function<void(const SensorSample&)>& on_sample,
+                            const ReadOptions& options = {});
 
 /// Reads only meta.json of a trace directory (empty TraceMeta when there is none).
 [[nodiscard]] TraceMeta read_meta(const std::string& dir);

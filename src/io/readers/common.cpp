@@ -37,22 +37,23 @@ bool LineReader::next(std::string_view& line) {
   const std::size_t end = nl == std::string::npos ? text_.size() : nl;
   line = std::string_view(text_).substr(pos_, end - pos_);
   pos_ = nl == std::string::npos ? text_.size() : nl + 1;
+  unterminated_ = nl == std::string::npos;
   ++line_no_;
   if (!line.empty() && line.back() == '\r') line.remove_suffix(1);
   if (line_no_ == 1 && line.substr(0, 3) == "\xEF\xBB\xBF") line.remove_prefix(3);
   return true;
 }
 
-void LineReader::fail(const std::string& message) const {
-  throw InputError(name_, line_no_, message);
+void LineReader::fail(const std::string& reason, const std::string& message) const {
+  throw detail::RowError(name_, line_no_, reason, message);
 }
 
 double LineReader::number(std::string_view field, std::string_view what) const {
   double v = 0.0;
   if (detail::parse_double(field, v)) return v;
-  const std::string text(trim(field).substr(0, 40));
-  if (text.empty()) fail("empty field in " + std::string(what));
-  fail("malformed or non-finite number '" + text + "' in " + std::string(what));
+  std::string reason, message;
+  detail::classify_bad_number(field, what, reason, message);
+  fail(reason, message);
 }
 
 std::int64_t LineReader::integer(std::string_view field, std::string_view what) const {
@@ -60,7 +61,14 @@ std::int64_t LineReader::integer(std::string_view field, std::string_view what) 
   std::int64_t v = 0;
   const auto [ptr, ec] = std::from_chars(field.data(), field.data() + field.size(), v);
   if (ec == std::errc{} && ptr == field.data() + field.size() && !field.empty()) return v;
-  fail("malformed integer '" + std::string(field.substr(0, 40)) + "' in " + std::string(what));
+  double d = 0.0;
+  if (detail::parse_double(field, d)) {
+    fail("malformed integer", "malformed integer '" + std::string(field.substr(0, 40)) + "' in " +
+                                  std::string(what));
+  }
+  std::string reason, message;
+  detail::classify_bad_number(field, what, reason, message);
+  fail(reason, message);
 }
 
 std::string_view trim(std::string_view s) noexcept {
@@ -109,11 +117,12 @@ void split_blanks(std::string_view line, std::vector<std::string_view>& out) {
   }
 }
 
-detail::CsvReader open_csv(const std::string& path, std::vector<std::string>& columns) {
+detail::CsvReader open_csv(const std::string& path, std::vector<std::string>& columns,
+                           char delim) {
   if (!is_file(path)) throw InputError(path, 0, "cannot open file");
   std::string head = first_line(path);
   std::vector<std::string_view> f;
-  split(head, ',', f);
+  split(head, delim, f);
   std::vector<std::string> raw;
   columns.clear();
   for (const auto x : f) {
@@ -122,6 +131,7 @@ detail::CsvReader open_csv(const std::string& path, std::vector<std::string>& co
   }
   std::vector<std::string_view> views(raw.begin(), raw.end());
   detail::CsvReader r = detail::CsvReader::from_file(path);
+  r.set_separator(delim, delim != ',');
   if (trim(head).empty()) throw InputError(path, 0, "empty file: expected a header line");
   r.read_header(views, {views.size()});
   return r;

@@ -27,10 +27,13 @@ class LineReader {
   bool next(std::string_view& line);
   [[nodiscard]] std::size_t line() const noexcept { return line_no_; }
   [[nodiscard]] const std::string& name() const noexcept { return name_; }
-  [[noreturn]] void fail(const std::string& message) const;
-  /// `field` as a finite number; throws naming `what` (e.g. "column 3 (x)") otherwise.
+  /// The current line is the file's last and has no line end.
+  [[nodiscard]] bool unterminated() const noexcept { return unterminated_; }
+  /// Throws detail::RowError(name, line, reason, message): the current line is bad.
+  [[noreturn]] void fail(const std::string& reason, const std::string& message) const;
+  /// `field` as a finite number; throws RowError naming `what` (e.g. "column 3 (x)") otherwise.
   [[nodiscard]] double number(std::string_view field, std::string_view what) const;
-  /// `field` as an integer (e.g. nanoseconds since the epoch) exactly; throws otherwise.
+  /// `field` as an integer (e.g. nanoseconds since the epoch) exactly; throws RowError otherwise.
   [[nodiscard]] std::int64_t integer(std::string_view field, std::string_view what) const;
 
  private:
@@ -38,6 +41,13 @@ class LineReader {
   std::string text_;
   std::size_t pos_ = 0;
   std::size_t line_no_ = 0;
+  bool unterminated_ = false;
+};
+
+/// How the readers treat bad rows (ReadOptions::strict, ReadOptions::summary).
+struct RowPolicy {
+  InputSummary& summary;
+  bool strict = false;
 };
 
 /// Splits on `delim` (fields kept verbatim, blanks around them trimmed).
@@ -52,7 +62,9 @@ void split_blanks(std::string_view line, std::vector<std::string_view>& out);
 /// Opens a comma-separated file whose header is whatever its first line says (columns kept
 /// verbatim for the CsvReader, and returned unquoted in `columns`), so that the caller can
 /// check the header itself; rows then must have as many fields as the header.
-[[nodiscard]] detail::CsvReader open_csv(const std::string& path, std::vector<std::string>& columns);
+/// `delim` other than ',' (phyphox's semicolon and tab exports) also accepts decimal commas.
+[[nodiscard]] detail::CsvReader open_csv(const std::string& path, std::vector<std::string>& columns,
+                                         char delim = ',');
 
 /// The first line of a file (BOM and line end removed); empty when it cannot be read.
 [[nodiscard]] std::string first_line(const std::string& path);
@@ -100,12 +112,12 @@ struct SegmentRule {
 void latlon_to_en(double lat, double lon, double lat0, double lon0, double& east, double& north);
 
 // ---- the readers (one .cpp each) ------------------------------------------------------------
-[[nodiscard]] Trace read_phyphox(const std::string& path, ReadReport& report);
-[[nodiscard]] Trace read_phyphox_raw(const std::string& path, ReadReport& report);
-[[nodiscard]] Trace read_sensor_logger(const std::string& dir, ReadReport& report);
-[[nodiscard]] Trace read_ms_ilc(const std::string& file, ReadReport& report);
-[[nodiscard]] Trace read_ipin(const std::string& file, ReadReport& report);
-[[nodiscard]] Trace read_inria_android(const std::string& dir, ReadReport& report);
-[[nodiscard]] Trace read_inria_ios(const std::string& dir, ReadReport& report);
+[[nodiscard]] Trace read_phyphox(const std::string& path, ReadReport& report, const RowPolicy& rows);
+[[nodiscard]] Trace read_phyphox_raw(const std::string& path, ReadReport& report, const RowPolicy& rows);
+[[nodiscard]] Trace read_sensor_logger(const std::string& dir, ReadReport& report, const RowPolicy& rows);
+[[nodiscard]] Trace read_ms_ilc(const std::string& file, ReadReport& report, const RowPolicy& rows);
+[[nodiscard]] Trace read_ipin(const std::string& file, ReadReport& report, const RowPolicy& rows);
+[[nodiscard]] Trace read_inria_android(const std::string& dir, ReadReport& report, const RowPolicy& rows);
+[[nodiscard]] Trace read_inria_ios(const std::string& dir, ReadReport& report, const RowPolicy& rows);
 
 }  // namespace walkcompass::io::readers

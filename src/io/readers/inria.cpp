@@ -27,8 +27,10 @@ std::map<std::string, std::string> read_properties(const std::string& path) {
 /// One space-separated file: time then at least 3 values, no header. `scale` multiplies the
 /// values, `time_offset` is subtracted from the time.
 std::vector<SensorSample> read_columns(const std::string& path, SensorKind kind, double scale,
-                                       double time_offset, std::size_t min_fields) {
+                                       double time_offset, std::size_t min_fields,
+                                       const RowPolicy& rows) {
   LineReader r = LineReader::open(path);
+  detail::RowLog log(rows.summary, std::string(to_string(kind)), path, rows.strict);
   std::vector<SensorSample> out;
   std::vector<std::string_view> f;
   std::string_view line;
@@ -39,17 +41,27 @@ std::vector<SensorSample> read_columns(const std::string& path, SensorKind kind,
       if (blank == 0) blank = r.line();
       continue;
     }
-    if (blank != 0) throw InputError(path, blank, "empty line in the middle of the data");
-    if (f.size() < min_fields) {
-      r.fail("expected at least " + std::to_string(min_fields) +
-             " space-separated fields (time x y z...), found " + std::to_string(f.size()));
+    if (blank != 0) {
+      log.reject(detail::RowError(path, blank, "blank line", "empty line in the middle of the data"));
+      blank = 0;
     }
     SensorSample s;
-    s.kind = kind;
-    s.t = r.number(f[0], "column 1 (time)") - time_offset;
-    s.v = Vec3(r.number(f[1], "column 2 (x)"), r.number(f[2], "column 3 (y)"),
-               r.number(f[3], "column 4 (z)")) *
-          scale;
+    try {
+      if (f.size() < min_fields) {
+        r.fail("wrong field count", "expected at least " + std::to_string(min_fields) +
+                                        " space-separated fields (time x y z...), found " +
+                                        std::to_string(f.size()));
+      }
+      s.kind = kind;
+      s.t = r.number(f[0], "column 1 (time)") - time_offset;
+      s.v = Vec3(r.number(f[1], "column 2 (x)"), r.number(f[2], "column 3 (y)"),
+                 r.number(f[3], "column 4 (z)")) *
+            scale;
+    } catch (const detail::RowError& e) {
+      log.reject(e, r.unterminated());
+      continue;
+    }
+    log.used();
     out.push_back(s);
   }
   return out;
@@ -85,23 +97,23 @@ void require(const std::string& path, const char* what) {
 
 }  // namespace
 
-Trace read_inria_android(const std::string& dir, ReadReport& report) {
+Trace read_inria_android(const std::string& dir, ReadReport& report, const RowPolicy& rows) {
   Trace trace;
   trace.path = dir;
   const std::string acc = join(dir, "accelerometer.txt");
   require(acc, "the Inria Android layout needs accelerometer.txt");
-  trace.accelerometer = read_columns(acc, SensorKind::accelerometer, 1.0, 0.0, 4);
+  trace.accelerometer = read_columns(acc, SensorKind::accelerometer, 1.0, 0.0, 4, rows);
   report.files.push_back(acc);
   report.units.push_back("accelerometer.txt: TYPE_ACCELEROMETER, m/s^2 with gravity, Android axes");
   std::string gyro = join(dir, "gyroscope-calibrated.txt");
   if (is_file(gyro)) {
-    trace.gyroscope = read_columns(gyro, SensorKind::gyroscope, 1.0, 0.0, 4);
+    trace.gyroscope = read_columns(gyro, SensorKind::gyroscope, 1.0, 0.0, 4, rows);
     report.files.push_back(gyro);
     report.units.push_back("gyroscope-calibrated.txt: TYPE_GYROSCOPE, rad/s, Android axes");
     if (is_file(join(dir, "gyroscope.txt")))
       report.ignored.push_back("gyroscope.txt: TYPE_GYROSCOPE_UNCALIBRATED, not used");
   } else if (gyro = join(dir, "gyroscope.txt"); is_file(gyro)) {
-    trace.gyroscope = read_columns(gyro, SensorKind::gyroscope, 1.0, 0.0, 4);
+    trace.gyroscope = read_columns(gyro, SensorKind::gyroscope, 1.0, 0.0, 4, rows);
     report.files.push_back(gyro);
     report.units.push_back("gyroscope.txt: TYPE_GYROSCOPE_UNCALIBRATED rates (first 3 columns), rad/s");
     report.notes.push_back("gyroscope: uncalibrated rates used (no gyroscope-calibrated.txt); bias "
@@ -109,13 +121,13 @@ Trace read_inria_android(const std::string& dir, ReadReport& report) {
   }
   std::string mag = join(dir, "magnetometer-calibrated.txt");
   if (is_file(mag)) {
-    trace.magnetometer = read_columns(mag, SensorKind::magnetometer, 1.0, 0.0, 4);
+    trace.magnetometer = read_columns(mag, SensorKind::magnetometer, 1.0, 0.0, 4, rows);
     report.files.push_back(mag);
     report.units.push_back("magnetometer-calibrated.txt: TYPE_MAGNETIC_FIELD, uT, Android axes");
     if (is_file(join(dir, "magnetometer.txt")))
       report.ignored.push_back("magnetometer.txt: TYPE_MAGNETIC_FIELD_UNCALIBRATED, not used");
   } else if (mag = join(dir, "magnetometer.txt"); is_file(mag)) {
-    trace.magnetometer = read_columns(mag, SensorKind::magnetometer, 1.0, 0.0, 4);
+    trace.magnetometer = read_columns(mag, SensorKind::magnetometer, 1.0, 0.0, 4, rows);
     report.files.push_back(mag);
     report.units.push_back("magnetometer.txt: TYPE_MAGNETIC_FIELD_UNCALIBRATED (first 3 columns), uT");
     report.notes.push_back("magnetometer: uncalibrated field used (no magnetometer-calibrated.txt)");
@@ -144,7 +156,7 @@ Trace read_inria_android(const std::string& dir, ReadReport& report) {
   return trace;
 }
 
-Trace read_inria_ios(const std::string& dir, ReadReport& report) {
+Trace read_inria_ios(const std::string& dir, ReadReport& report, const RowPolicy& rows) {
   Trace trace;
   trace.path = dir;
   const std::string desc_path = join(dir, "description.txt");
@@ -159,21 +171,21 @@ Trace read_inria_ios(const std::string& dir, ReadReport& report) {
   }
   const std::string acc = join(dir, "accelerometer.txt");
   require(acc, "the Inria iOS layout needs accelerometer.txt");
-  trace.accelerometer = read_columns(acc, SensorKind::accelerometer, -kStandardGravity, boot, 4);
+  trace.accelerometer = read_columns(acc, SensorKind::accelerometer, -kStandardGravity, boot, 4, rows);
   report.files.push_back(acc);
   report.units.push_back("accelerometer.txt: CoreMotion acceleration in g, iOS sign (face up: z = -1)");
   report.notes.push_back("accelerometer: g -> m/s^2 (x 9.80665)");
   report.notes.push_back("accelerometer: iOS sign convention converted (negated: face up reads +9.81)");
   const std::string gyro = join(dir, "gyroscope.txt");
   if (is_file(gyro)) {
-    trace.gyroscope = read_columns(gyro, SensorKind::gyroscope, 1.0, boot, 4);
+    trace.gyroscope = read_columns(gyro, SensorKind::gyroscope, 1.0, boot, 4, rows);
     report.files.push_back(gyro);
     report.units.push_back("gyroscope.txt: CoreMotion raw rotation rate, rad/s, same axes and sign "
                            "as Android, NOT bias-corrected");
   }
   std::string mag = join(dir, "magnetometer-calibrated.txt");
   if (is_file(mag)) {
-    auto raw = read_columns(mag, SensorKind::magnetometer, 1.0, boot, 4);
+    auto raw = read_columns(mag, SensorKind::magnetometer, 1.0, boot, 4, rows);
     std::size_t repeats = 0;
     for (std::size_t i = 0; i < raw.size(); ++i) {
       if (i > 0 && raw[i].v == raw[i - 1].v) {
@@ -193,7 +205,7 @@ Trace read_inria_ios(const std::string& dir, ReadReport& report) {
     if (is_file(join(dir, "magnetometer.txt")))
       report.ignored.push_back("magnetometer.txt: raw uncalibrated field, not used");
   } else if (mag = join(dir, "magnetometer.txt"); is_file(mag)) {
-    trace.magnetometer = read_columns(mag, SensorKind::magnetometer, 1.0, boot, 4);
+    trace.magnetometer = read_columns(mag, SensorKind::magnetometer, 1.0, boot, 4, rows);
     report.files.push_back(mag);
     report.units.push_back("magnetometer.txt: raw uncalibrated field, uT");
     report.notes.push_back("magnetometer: uncalibrated field used (no magnetometer-calibrated.txt)");

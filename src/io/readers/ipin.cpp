@@ -11,7 +11,7 @@
 
 namespace walkcompass::io::readers {
 
-Trace read_ipin(const std::string& file, ReadReport& report) {
+Trace read_ipin(const std::string& file, ReadReport& report, const RowPolicy& rows) {
   Trace trace;
   trace.path = file;
   LineReader r = LineReader::open(file);
@@ -26,6 +26,10 @@ Trace read_ipin(const std::string& file, ReadReport& report) {
   std::string manufacturer, model, release;
   // Offset sensor clock -> app clock: the smallest AppTs - SensorTs (the least-delayed sample).
   double offset = std::numeric_limits<double>::infinity();
+  detail::RowLog logs[3] = {{rows.summary, "accelerometer", file, rows.strict},
+                            {rows.summary, "gyroscope", file, rows.strict},
+                            {rows.summary, "magnetometer", file, rows.strict}};
+  detail::RowLog posi_log(rows.summary, "waypoints", file, rows.strict);
   while (r.next(line)) {
     if (trim(line).empty()) continue;
     if (line.front() == '%') {
@@ -49,30 +53,42 @@ Trace read_ipin(const std::string& file, ReadReport& report) {
     } else if (type == "MAGN") {
       kind = SensorKind::magnetometer;
     } else if (type == "POSI") {
-      if (f.size() < 7)
-        r.fail("POSI needs 'POSI;Timestamp;Counter;Latitude;Longitude;floor;building', found " +
-               std::to_string(f.size()) + " fields");
-      posi.push_back({r.number(f[1], "field 2 (Timestamp)"), r.number(f[3], "field 4 (Latitude)"),
-                      r.number(f[4], "field 5 (Longitude)"), r.number(f[5], "field 6 (floor)"),
-                      r.number(f[6], "field 7 (building)")});
+      try {
+        if (f.size() < 7)
+          r.fail("wrong field count",
+                 "POSI needs 'POSI;Timestamp;Counter;Latitude;Longitude;floor;building', found " +
+                     std::to_string(f.size()) + " fields");
+        posi.push_back({r.number(f[1], "field 2 (Timestamp)"), r.number(f[3], "field 4 (Latitude)"),
+                        r.number(f[4], "field 5 (Longitude)"), r.number(f[5], "field 6 (floor)"),
+                        r.number(f[6], "field 7 (building)")});
+        posi_log.used();
+      } catch (const detail::RowError& e) {
+        posi_log.reject(e, r.unterminated());
+      }
       continue;
     } else {
       ++other[std::string(type)];
       continue;
     }
-    if (f.size() < 6)
-      r.fail(std::string(type) + " needs '" + std::string(type) +
-             ";AppTimestamp;SensorTimestamp;x;y;z[;accuracy]', found " + std::to_string(f.size()) +
-             " fields");
-    const double app = r.number(f[1], "field 2 (AppTimestamp)");
-    const double sensor = r.number(f[2], "field 3 (SensorTimestamp)");
-    offset = std::min(offset, app - sensor);
-    auto& dst = kind == SensorKind::accelerometer ? trace.accelerometer
-                : kind == SensorKind::gyroscope   ? trace.gyroscope
-                                                  : trace.magnetometer;
-    dst.push_back({kind, sensor,
-                   Vec3(r.number(f[3], "field 4 (x)"), r.number(f[4], "field 5 (y)"),
-                        r.number(f[5], "field 6 (z)"))});
+    detail::RowLog& log = logs[static_cast<int>(kind)];
+    try {
+      if (f.size() < 6)
+        r.fail("wrong field count", std::string(type) + " needs '" + std::string(type) +
+                                        ";AppTimestamp;SensorTimestamp;x;y;z[;accuracy]', found " +
+                                        std::to_string(f.size()) + " fields");
+      const double app = r.number(f[1], "field 2 (AppTimestamp)");
+      const double sensor = r.number(f[2], "field 3 (SensorTimestamp)");
+      const Vec3 v(r.number(f[3], "field 4 (x)"), r.number(f[4], "field 5 (y)"),
+                   r.number(f[5], "field 6 (z)"));
+      offset = std::min(offset, app - sensor);
+      auto& dst = kind == SensorKind::accelerometer ? trace.accelerometer
+                  : kind == SensorKind::gyroscope   ? trace.gyroscope
+                                                    : trace.magnetometer;
+      dst.push_back({kind, sensor, v});
+      log.used();
+    } catch (const detail::RowError& e) {
+      log.reject(e, r.unterminated());
+    }
   }
   if (trace.accelerometer.empty()) throw InputError(file, 0, "no ACCE lines: no accelerometer");
   for (auto* v : {&trace.accelerometer, &trace.gyroscope, &trace.magnetometer}) {

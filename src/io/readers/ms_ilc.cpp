@@ -9,7 +9,7 @@
 
 namespace walkcompass::io::readers {
 
-Trace read_ms_ilc(const std::string& file, ReadReport& report) {
+Trace read_ms_ilc(const std::string& file, ReadReport& report, const RowPolicy& rows) {
   Trace trace;
   trace.path = file;
   LineReader r = LineReader::open(file);
@@ -31,6 +31,11 @@ Trace read_ms_ilc(const std::string& file, ReadReport& report) {
   std::map<std::string, std::string> header;
   std::int64_t start_ms = 0;
   bool have_start = false;
+  detail::RowLog logs[3] = {{rows.summary, "accelerometer", file, rows.strict},
+                            {rows.summary, "gyroscope", file, rows.strict},
+                            {rows.summary, "magnetometer", file, rows.strict}};
+  detail::RowLog waypoint_log(rows.summary, "waypoints", file, rows.strict);
+  detail::RowLog other_log(rows.summary, "other", file, rows.strict);
   while (r.next(line)) {
     if (trim(line).empty()) continue;
     if (line.front() == '#') {
@@ -43,33 +48,46 @@ Trace read_ms_ilc(const std::string& file, ReadReport& report) {
       continue;
     }
     split(line, '\t', f);
-    if (f.size() < 2) r.fail("expected 'unix_ms<TAB>TYPE<TAB>values...', found one field");
-    const std::string_view type = f[1];
-    SensorKind kind{};
-    if (type == "TYPE_ACCELEROMETER") {
-      kind = SensorKind::accelerometer;
-    } else if (type == "TYPE_GYROSCOPE") {
-      kind = SensorKind::gyroscope;
-    } else if (type == "TYPE_MAGNETIC_FIELD") {
-      kind = SensorKind::magnetometer;
-    } else if (type == "TYPE_WAYPOINT") {
-      if (f.size() < 4) r.fail("TYPE_WAYPOINT needs 2 values (x y), found " + std::to_string(f.size() - 2));
-      waypoints.push_back({r.integer(f[0], "column 1 (unix_ms)"), r.number(f[2], "column 3 (x)"),
-                           r.number(f[3], "column 4 (y)")});
-      continue;
-    } else {
-      ++other[std::string(type)];
-      continue;
+    detail::RowLog* log = &other_log;
+    try {
+      if (f.size() < 2)
+        r.fail("wrong field count", "expected 'unix_ms<TAB>TYPE<TAB>values...', found one field");
+      const std::string_view type = f[1];
+      SensorKind kind{};
+      if (type == "TYPE_ACCELEROMETER") {
+        kind = SensorKind::accelerometer;
+      } else if (type == "TYPE_GYROSCOPE") {
+        kind = SensorKind::gyroscope;
+      } else if (type == "TYPE_MAGNETIC_FIELD") {
+        kind = SensorKind::magnetometer;
+      } else if (type == "TYPE_WAYPOINT") {
+        log = &waypoint_log;
+        if (f.size() < 4)
+          r.fail("wrong field count",
+                 "TYPE_WAYPOINT needs 2 values (x y), found " + std::to_string(f.size() - 2));
+        waypoints.push_back({r.integer(f[0], "column 1 (unix_ms)"), r.number(f[2], "column 3 (x)"),
+                             r.number(f[3], "column 4 (y)")});
+        log->used();
+        continue;
+      } else {
+        ++other[std::string(type)];
+        continue;
+      }
+      log = &logs[static_cast<int>(kind)];
+      if (f.size() < 5)
+        r.fail("wrong field count", std::string(type) +
+                                        " needs 3 values (x y z [accuracy]), found " +
+                                        std::to_string(f.size() - 2));
+      const std::int64_t ms = r.integer(f[0], "column 1 (unix_ms)");
+      raw.push_back({ms, kind,
+                     Vec3(r.number(f[2], "column 3 (x)"), r.number(f[3], "column 4 (y)"),
+                          r.number(f[4], "column 5 (z)"))});
+      log->used();
+      if (!have_start || ms < start_ms) start_ms = ms;
+      have_start = true;
+    } catch (const detail::RowError& e) {
+      log->reject(e, r.unterminated());
     }
-    if (f.size() < 5)
-      r.fail(std::string(type) + " needs 3 values (x y z [accuracy]), found " +
-             std::to_string(f.size() - 2));
-    const std::int64_t ms = r.integer(f[0], "column 1 (unix_ms)");
-    raw.push_back({ms, kind,
-                   Vec3(r.number(f[2], "column 3 (x)"), r.number(f[3], "column 4 (y)"),
-                        r.number(f[4], "column 5 (z)"))});
-    if (!have_start || ms < start_ms) start_ms = ms;
-    have_start = true;
   }
   if (!have_start) {
     throw InputError(file, 0, "no TYPE_ACCELEROMETER, TYPE_GYROSCOPE or TYPE_MAGNETIC_FIELD lines");

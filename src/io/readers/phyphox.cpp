@@ -95,14 +95,22 @@ struct Series {
   std::vector<SensorSample> samples;
 };
 
-std::vector<Series> read_phyphox_csv(const std::string& path, ReadReport& report) {
+std::vector<Series> read_phyphox_csv(const std::string& path, ReadReport& report,
+                                     const RowPolicy& rows) {
+  // phyphox exports "CSV (Comma, decimal point)", "CSV (Tabulator, ...)" and "CSV (Semicolon,
+  // ...)", the last two with a decimal point or comma: the separator is the header's.
   const std::string head = first_line(path);
-  if (head.find(',') == std::string::npos && (head.find(';') != std::string::npos || head.find('\t') != std::string::npos))
-    throw InputError(path, 1,
-                     "phyphox export with ';' or tab separators: export as 'CSV (Comma, decimal "
-                     "point)'");
+  char delim = ',';
+  if (head.find(',') == std::string::npos) {
+    if (head.find(';') != std::string::npos) delim = ';';
+    else if (head.find('\t') != std::string::npos) delim = '\t';
+  }
+  if (delim != ',')
+    report.notes.push_back(fs::path(path).filename().string() + ": separated by " +
+                           (delim == ';' ? "semicolons" : "tabs") +
+                           ": numbers read with a decimal point or a decimal comma");
   std::vector<std::string> cols;
-  detail::CsvReader r = open_csv(path, cols);
+  detail::CsvReader r = open_csv(path, cols, delim);
   if (cols.empty() || cols[0] != "Time (s)")
     r.fail("header column 1: expected \"Time (s)\", found '" + (cols.empty() ? "" : cols[0]) + "'");
   struct Group {
@@ -135,17 +143,28 @@ std::vector<Series> read_phyphox_csv(const std::string& path, ReadReport& report
     r.fail("no x, y, z columns of an accelerometer, gyroscope or magnetometer in the header");
   const std::size_t hint = r.remaining_rows_hint();
   for (auto& s : out) s.samples.reserve(hint);
+  std::vector<std::string> names;
+  for (const Quantity q : order) names.emplace_back(kind_name(q));
+  detail::RowLog log(rows.summary, names, path, rows.strict);
+  r.set_log(&log);
+  SensorSample row[8];
   while (r.next_row()) {
-    const double t = r.number(0);
-    for (std::size_t k = 0; k < out.size(); ++k) {
-      const Group& g = groups[order[k]];
-      const double scale = *unit_scale(order[k], g.unit);
-      const SensorKind kind = order[k] == Quantity::gyro  ? SensorKind::gyroscope
-                              : order[k] == Quantity::mag ? SensorKind::magnetometer
-                                                          : SensorKind::accelerometer;
-      out[k].samples.push_back(
-          {kind, t, Vec3(r.number(g.ix), r.number(g.iy), r.number(g.iz)) * scale});
+    try {
+      const double t = r.number(0);
+      for (std::size_t k = 0; k < out.size(); ++k) {
+        const Group& g = groups[order[k]];
+        const double scale = *unit_scale(order[k], g.unit);
+        const SensorKind kind = order[k] == Quantity::gyro  ? SensorKind::gyroscope
+                                : order[k] == Quantity::mag ? SensorKind::magnetometer
+                                                            : SensorKind::accelerometer;
+        row[k] = {kind, t, Vec3(r.number(g.ix), r.number(g.iy), r.number(g.iz)) * scale};
+      }
+    } catch (const detail::RowError& e) {
+      log.reject(e, r.unterminated());
+      continue;
     }
+    for (std::size_t k = 0; k < out.size(); ++k) out[k].samples.push_back(row[k]);
+    log.used();
   }
   report.files.push_back(path);
   return out;
@@ -290,7 +309,7 @@ void finish(Trace& trace, const std::string& dir, const std::string& source, boo
 
 }  // namespace
 
-Trace read_phyphox(const std::string& path, ReadReport& report) {
+Trace read_phyphox(const std::string& path, ReadReport& report, const RowPolicy& rows) {
   Trace trace;
   trace.path = path;
   bool linear_only = false;
@@ -309,7 +328,7 @@ Trace read_phyphox(const std::string& path, ReadReport& report) {
       any = true;
       continue;
     }
-    auto series = read_phyphox_csv(file, report);
+    auto series = read_phyphox_csv(file, report, rows);
     take(trace, series, file, report, linear_only);
     any = true;
   }
@@ -330,13 +349,13 @@ Trace read_phyphox(const std::string& path, ReadReport& report) {
   return trace;
 }
 
-Trace read_phyphox_raw(const std::string& path, ReadReport& report) {
+Trace read_phyphox_raw(const std::string& path, ReadReport& report, const RowPolicy& rows) {
   const std::string file = is_dir(path) ? join(path, "Raw Data.csv") : path;
   const std::string dir = is_dir(path) ? path : fs::path(path).parent_path().string();
   Trace trace;
   trace.path = path;
   bool linear_only = true;
-  auto series = read_phyphox_csv(file, report);
+  auto series = read_phyphox_csv(file, report, rows);
   take(trace, series, file, report, linear_only);
   finish(trace, dir.empty() ? "." : dir, file, linear_only, report);
   return trace;

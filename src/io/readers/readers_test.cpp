@@ -56,10 +56,12 @@ bool has_note(const ReadReport& r, const std::string& needle) {
   return false;
 }
 
+/// The error of a strict read (without strict, bad rows are counted: bad_input_test.cpp).
 std::string read_error(const std::string& path, std::optional<RecordingFormat> f = {}) {
   try {
     ReadOptions o;
     o.format = f;
+    o.strict = true;
     (void)read_recording(path, o);
   } catch (const InputError& e) {
     return e.what();
@@ -191,7 +193,8 @@ TEST(InriaReader, BadNumberNamesFileAndLine) {
   write(d.file("accelerometer.txt"), "0.1 1 2 9.8\n0.2 1 2,5 9.8\n");
   write(d.file("timeAlignment.txt"), "  -3.3400000e+00\n");
   const std::string err = read_error(d.str());
-  EXPECT_NE(err.find(d.file("accelerometer.txt") + ":2: malformed"), std::string::npos) << err;
+  EXPECT_NE(err.find(d.file("accelerometer.txt") + ":2: decimal comma in '2,5'"), std::string::npos)
+      << err;
 }
 
 // ---- MS ILC (MIT): fixture + synthetic --------------------------------------------------------

@@ -21,7 +21,8 @@ struct Axis {
   std::vector<Vec3> v;
 };
 
-Axis read_axis_file(const std::string& path, ReadReport& report) {
+Axis read_axis_file(const std::string& path, ReadReport& report, const RowPolicy& rows,
+                    const char* stream) {
   std::vector<std::string> cols;
   detail::CsvReader r = open_csv(path, cols);
   std::optional<std::size_t> it, ix, iy, iz;
@@ -38,21 +39,31 @@ Axis read_axis_file(const std::string& path, ReadReport& report) {
   const std::size_t hint = r.remaining_rows_hint();
   a.ns.reserve(hint);
   a.v.reserve(hint);
+  detail::RowLog log(rows.summary, stream, path, rows.strict);
+  r.set_log(&log);
   while (r.next_row()) {
     const std::string_view t = r.field(*it);
     std::int64_t ns = 0;
-    double d = 0.0;
-    if (detail::parse_double(t, d) && t.find_first_of(".eE") != std::string_view::npos) {
-      ns = static_cast<std::int64_t>(d);  // written as a float: keep what it says
-    } else {
-      try {
-        ns = num.integer(t, "column 'time'");
-      } catch (const InputError& e) {
-        r.fail(e.message());
+    Vec3 v;
+    try {
+      double d = 0.0;
+      if (detail::parse_double(t, d) && t.find_first_of(".eE") != std::string_view::npos) {
+        ns = static_cast<std::int64_t>(d);  // written as a float: keep what it says
+      } else {
+        try {
+          ns = num.integer(t, "column 'time'");
+        } catch (const detail::RowError& e) {
+          r.fail_row(e.reason(), e.message());
+        }
       }
+      v = Vec3(r.number(*ix), r.number(*iy), r.number(*iz));
+    } catch (const detail::RowError& e) {
+      log.reject(e, r.unterminated());
+      continue;
     }
     a.ns.push_back(ns);
-    a.v.emplace_back(r.number(*ix), r.number(*iy), r.number(*iz));
+    a.v.push_back(v);
+    log.used();
   }
   report.files.push_back(path);
   return a;
@@ -97,7 +108,7 @@ std::map<std::string, std::string> read_metadata(const std::string& path) {
 
 }  // namespace
 
-Trace read_sensor_logger(const std::string& dir, ReadReport& report) {
+Trace read_sensor_logger(const std::string& dir, ReadReport& report, const RowPolicy& rows) {
   Trace trace;
   trace.path = dir;
   const std::string meta_path = join(dir, "Metadata.csv");
@@ -135,12 +146,13 @@ Trace read_sensor_logger(const std::string& dir, ReadReport& report) {
   if (trace.meta.trace.empty()) trace.meta.trace = fs::path(dir).parent_path().filename().string();
 
   std::optional<Axis> total, acc, grav, gyro, mag;
-  if (is_file(total_path)) total = read_axis_file(total_path, report);
-  if (is_file(acc_path) && !total) acc = read_axis_file(acc_path, report);
-  if (is_file(grav_path) && !total) grav = read_axis_file(grav_path, report);
-  if (is_file(join(dir, "Gyroscope.csv"))) gyro = read_axis_file(join(dir, "Gyroscope.csv"), report);
+  if (is_file(total_path)) total = read_axis_file(total_path, report, rows, "accelerometer");
+  if (is_file(acc_path) && !total) acc = read_axis_file(acc_path, report, rows, "accelerometer");
+  if (is_file(grav_path) && !total) grav = read_axis_file(grav_path, report, rows, "gravity");
+  if (is_file(join(dir, "Gyroscope.csv")))
+    gyro = read_axis_file(join(dir, "Gyroscope.csv"), report, rows, "gyroscope");
   if (is_file(join(dir, "Magnetometer.csv")))
-    mag = read_axis_file(join(dir, "Magnetometer.csv"), report);
+    mag = read_axis_file(join(dir, "Magnetometer.csv"), report, rows, "magnetometer");
   if (!total && !(acc && grav)) {
     throw InputError(dir, 0,
                      acc ? "Accelerometer.csv is without gravity and there is neither "
