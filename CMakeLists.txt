@@ -48,10 +48,12 @@ target_link_libraries(walkcompass PRIVATE nlohmann_json::nlohmann_json)
 # ---- command-line tool -----------------------------------------------------------------------
 if(WALKCOMPASS_BUILD_TOOL)
   find_package(CLI11 REQUIRED)
+  find_package(Threads REQUIRED)  # batch and eval --jobs
   file(GLOB WALKCOMPASS_TOOL_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/tools/walkcompass/*.cpp)
   add_executable(walkcompass_cli ${WALKCOMPASS_TOOL_SOURCES})
   set_target_properties(walkcompass_cli PROPERTIES OUTPUT_NAME walkcompass)
-  target_link_libraries(walkcompass_cli PRIVATE walkcompass CLI11::CLI11 nlohmann_json::nlohmann_json)
+  target_link_libraries(walkcompass_cli PRIVATE walkcompass CLI11::CLI11 nlohmann_json::nlohmann_json
+    Threads::Threads)
   target_compile_options(walkcompass_cli PRIVATE ${WALKCOMPASS_WARNINGS})
   install(TARGETS walkcompass_cli RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
 endif()

@@ -72,3 +72,23 @@ set_tests_properties(cli.run_magnetic_north_notice PROPERTIES LABELS cli FIXTURE
   PASS_REGULAR_EXPRESSION "relative to MAGNETIC north")
 add_test(NAME cli.run_bad_date COMMAND ${WC} run ${SAMPLE} --date yesterday)
 set_tests_properties(cli.run_bad_date PROPERTIES LABELS cli WILL_FAIL TRUE)
+
+# walkcompass batch: one good and one broken trace; the good one's output is written (the same
+# as `run`'s), the broken one is reported, the others go on and the exit status is non-zero.
+set(BATCH_IN ${CMAKE_CURRENT_BINARY_DIR}/batch_in)
+set(BATCH_OUT ${CMAKE_CURRENT_BINARY_DIR}/batch_out)
+file(REMOVE_RECURSE ${BATCH_IN})
+file(COPY ${SAMPLE} DESTINATION ${BATCH_IN})
+file(WRITE ${BATCH_IN}/broken/accelerometer.csv "t,x,y,z\n0.00,0.1,9.8,0.2\n0.01,abc,9.8,0.2\n")
+add_test(NAME cli.batch_good_and_broken COMMAND sh -c
+  "rm -rf \"$2\"; \"$0\" batch \"$1\" -o \"$2\" --jobs 2 2>&1; echo \"exit=$?\"; \"$0\" run \"$1/sample\" 2>/dev/null | cmp -s - \"$2/sample.csv\" && echo \"sample.csv written, same as run\"; test -e \"$2/broken.csv\" || echo \"no broken.csv\""
+  ${WC} ${BATCH_IN} ${BATCH_OUT})
+set_tests_properties(cli.batch_good_and_broken PROPERTIES LABELS cli PASS_REGULAR_EXPRESSION
+  "broken[^\n]*FAILED: [^\n]*accelerometer\\.csv:3: malformed number.*sample +[0-9]+ +[0-9.]+ +[0-9.]+ +ok.*2 recordings: 1 ok, 1 failed.*exit=[1-9].*sample\\.csv written, same as run.*no broken\\.csv")
+
+# walkcompass eval --jobs 2 prints exactly what --jobs 1 prints (two traces with truth).
+add_test(NAME cli.eval_jobs_identical COMMAND sh -c
+  "a=$(\"$0\" eval \"$1\" \"$2\" --per-trace --jobs 1 2>/dev/null) && b=$(\"$0\" eval \"$1\" \"$2\" --per-trace --jobs 2 2>/dev/null) && [ -n \"$a\" ] && [ \"$a\" = \"$b\" ] && echo identical"
+  ${WC} ${SAMPLE} ${CMAKE_CURRENT_BINARY_DIR}/sim_trace)
+set_tests_properties(cli.eval_jobs_identical PROPERTIES LABELS cli FIXTURES_REQUIRED sim_trace
+  PASS_REGULAR_EXPRESSION "identical")

@@ -12,6 +12,7 @@
 
 #include "commands.hpp"
 #include "options.hpp"
+#include "parallel.hpp"
 #include "walkcompass/estimator.hpp"
 #include "walkcompass/eval/evaluate.hpp"
 #include "walkcompass/io/input_error.hpp"
@@ -29,7 +30,37 @@ struct EvalOptions {
   bool per_trace = false;
   bool by_os = false;
   bool no_events_in_json = false;
+  unsigned jobs = 0;
 };
+
+struct TraceOutcome {
+  bool ok = false;
+  eval::TraceResult result;
+  std::string error;    // for report.failed
+  std::string message;  // for stderr
+};
+
+// Everything done for one trace (reads it, runs the estimator, scores it); no shared state.
+TraceOutcome evaluate_one(const std::string& dir, const EvalOptions& o,
+                          const eval::EvalSettings& eval_settings) {
+  TraceOutcome r;
+  try {
+    const Trace trace = io::read_trace(dir);
+    EstimatorOptions eo = o.est;
+    if (o.placement_from_meta) eo.placement = "meta";
+    const EstimatorSettings settings = make_settings(eo, trace.meta);
+    const std::vector<StepEvent> events = run_estimator(trace, settings);
+    r.result = eval::evaluate_trace(trace, events, eval_settings);
+    r.ok = true;
+  } catch (const InputError& e) {
+    r.error = e.what();
+    r.message = std::string("walkcompass eval: cannot read trace: ") + e.what();
+  } catch (const std::exception& e) {
+    r.error = e.what();
+    r.message = "walkcompass eval: " + dir + ": " + e.what();
+  }
+  return r;
+}
 
 void run_eval(const EvalOptions& o) {
   namespace fs = std::filesystem;
@@ -57,8 +88,12 @@ void run_eval(const EvalOptions& o) {
     }
   }
 
+  // Which traces to evaluate (in sorted order), then the per-trace work in parallel, each
+  // result in its own slot; the report is assembled in that order whatever --jobs is, so the
+  // output does not depend on it.
   std::size_t filtered_out = 0;
   std::size_t no_truth = 0;
+  std::vector<std::string> todo;
   for (const auto& dir : dirs) {
     if (!o.filter.empty() && dir.find(o.filter) == std::string::npos) {
       ++filtered_out;
@@ -71,19 +106,19 @@ void run_eval(const EvalOptions& o) {
       report.skipped.emplace_back(dir, "no truth.csv or steps.csv");
       continue;
     }
-    try {
-      const Trace trace = io::read_trace(dir);
-      EstimatorOptions eo = o.est;
-      if (o.placement_from_meta) eo.placement = "meta";
-      const EstimatorSettings settings = make_settings(eo, trace.meta);
-      const std::vector<StepEvent> events = run_estimator(trace, settings);
-      report.traces.push_back(eval::evaluate_trace(trace, events, report.settings));
-    } catch (const InputError& e) {
-      std::cerr << "walkcompass eval: cannot read trace: " << e.what() << '\n';
-      report.failed.emplace_back(dir, e.what());
-    } catch (const std::exception& e) {
-      std::cerr << "walkcompass eval: " << dir << ": " << e.what() << '\n';
-      report.failed.emplace_back(dir, e.what());
+    todo.push_back(dir);
+  }
+  std::vector<TraceOutcome> outcomes(todo.size());
+  parallel_for(todo.size(), job_count(o.jobs, todo.size()), [&](std::size_t i) {
+    outcomes[i] = evaluate_one(todo[i], o, report.settings);
+  });
+  for (std::size_t i = 0; i < todo.size(); ++i) {
+    auto& r = outcomes[i];
+    if (r.ok) {
+      report.traces.push_back(std::move(r.result));
+    } else {
+      std::cerr << r.message << '\n';
+      report.failed.emplace_back(todo[i], std::move(r.error));
     }
   }
 
@@ -161,6 +196,10 @@ void register_eval(CLI::App& app) {
   sub->add_flag("--by-os", opts->by_os, "also split the groups by meta.json's os");
   sub->add_flag("--json-no-events", opts->no_events_in_json,
                 "leave the per-event error lists out of the JSON file");
+  sub->add_option("-j,--jobs", opts->jobs,
+                  "traces evaluated at once (0 = one per hardware thread); the output is the "
+                  "same for any value")
+      ->capture_default_str();
   sub->callback([opts] { run_eval(*opts); });
 }
 

@@ -1,14 +1,11 @@
 // walkcompass run TRACE [-o FILE]: the walking direction at every heel strike, as CSV.
 #include <fstream>
 #include <iostream>
-#include <map>
 #include <memory>
 
 #include "commands.hpp"
 #include "options.hpp"
-#include "walkcompass/estimator.hpp"
-#include "walkcompass/io/recording.hpp"
-#include "walkcompass/io/trace_io.hpp"
+#include "run_trace.hpp"
 
 namespace walkcompass::cli {
 
@@ -49,69 +46,26 @@ void register_run(CLI::App& app) {
       ->capture_default_str();
   add_estimator_options(*cmd, args->est);
   cmd->callback([args] {
-    // A native trace directory is streamed (memory independent of its length); other formats
-    // are read whole by their reader, converted, then run the same way.
-    const bool native = io::detect_format(args->trace) == io::RecordingFormat::walkcompass;
-    io::ReadReport report;
-    Trace trace;
-    if (native) {
-      trace.meta = io::read_meta(args->trace);
-      std::cerr << "walkcompass: " << args->trace << ": walkcompass trace (streamed)\n";
-    } else {
-      io::ReadOptions ropts;
-      ropts.report = &report;
-      trace = io::read_recording(args->trace, ropts);
-      std::cerr << "walkcompass: " << args->trace << ": " << io::to_string(report.format)
-                << " recording\n";
-      for (const auto& note : report.notes)
-        std::cerr << "walkcompass:   converted: " << note << '\n';
-      for (const auto& ig : report.ignored) std::cerr << "walkcompass:   not used: " << ig << '\n';
-    }
-    EstimatorSettings settings = make_settings(args->est, trace.meta, /*quiet=*/false);
-    Estimator est(settings);
     std::ofstream file;
-    std::ostream* out = &std::cout;
-    if (args->output != "-") {
+    auto open_output = [&]() -> std::ostream& {
+      if (args->output == "-") return std::cout;
       file.open(args->output);
       if (!file) throw std::runtime_error("cannot write " + args->output);
-      out = &file;
-    }
-    io::write_step_header(*out);
-    std::size_t steps = 0, with_estimate = 0;
-    std::map<Placement, std::size_t> placements;
-    StepEvent e;
-    auto drain = [&] {
-      while (est.poll(e)) {
-        io::write_step_row(*out, e);
-        ++steps;
-        if (e.local) ++with_estimate;
-        ++placements[e.placement];
-      }
+      return file;
     };
-    auto push = [&](const SensorSample& s) {
-      est.push(s);
-      drain();
-    };
-    std::size_t counts[3] = {trace.accelerometer.size(), trace.gyroscope.size(),
-                             trace.magnetometer.size()};
-    if (native) {
-      const io::StreamCounts c = io::stream_samples(args->trace, push);
-      for (int k = 0; k < 3; ++k) counts[k] = c.samples[k];
-    } else {
-      for_each_merged(trace, push);
-    }
-    est.finish();
-    drain();
+    const RunSummary sum = run_trace(args->trace, args->est, open_output, &std::cerr);
+    const std::size_t* counts = sum.samples;
+    const std::size_t steps = sum.steps, with_estimate = sum.with_estimate;
     if (counts[1] == 0)
       std::cerr << "walkcompass: warning: " << args->trace
                 << " has no gyroscope: samples are not de-rotated (degraded accuracy)\n";
     std::cerr << "walkcompass: " << args->trace << ": read " << counts[0] << " accelerometer, "
               << counts[1] << " gyroscope, " << counts[2]
-              << " magnetometer samples; rejected " << est.rejected_samples()
+              << " magnetometer samples; rejected " << sum.rejected
               << " (out of time order or not finite)\n";
     std::cerr << "walkcompass: " << steps << " heel strikes, " << with_estimate
               << " with a walking direction; placement:";
-    for (auto [p, n] : placements) std::cerr << ' ' << to_string(p) << '=' << n;
+    for (auto [p, n] : sum.placements) std::cerr << ' ' << to_string(p) << '=' << n;
     std::cerr << '\n';
     if (steps == 0) std::cerr << "walkcompass: no steps were found (is the person walking?)\n";
   });

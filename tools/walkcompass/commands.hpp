@@ -6,6 +6,7 @@
 namespace walkcompass::cli {
 
 void register_run(CLI::App& app);
+void register_batch(CLI::App& app);
 void register_simulate(CLI::App& app);
 void register_eval(CLI::App& app);
 void register_hwa(CLI::App& app);

@@ -14,6 +14,7 @@ int main(int argc, char** argv) {
       "frame (x right of the screen, y to its top edge, z out of the screen), headings are\n"
       "degrees clockwise from north.\n\n"
       "  walkcompass run TRACE            walking direction at every heel strike (CSV)\n"
+      "  walkcompass batch DIR... -o OUT  the same for every recording found, in parallel\n"
       "  walkcompass eval CORPUS          accuracy against ground truth, per placement\n"
       "  walkcompass hwa CORPUS           human-walk analysis: acceleration around heel strikes\n"
       "  walkcompass simulate -o DIR      a synthetic walk with exact truth\n"
@@ -21,6 +22,7 @@ int main(int argc, char** argv) {
       "  walkcompass info PATH            what a recording is (any supported format)\n"};
   app.require_subcommand(1);
   walkcompass::cli::register_run(app);
+  walkcompass::cli::register_batch(app);
   walkcompass::cli::register_eval(app);
   walkcompass::cli::register_hwa(app);
   walkcompass::cli::register_simulate(app);

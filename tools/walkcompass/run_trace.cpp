@@ -1,0 +1,70 @@
+#include "run_trace.hpp"
+
+#include <algorithm>
+
+#include "walkcompass/estimator.hpp"
+#include "walkcompass/io/recording.hpp"
+#include "walkcompass/io/trace_io.hpp"
+
+namespace walkcompass::cli {
+
+RunSummary run_trace(const std::string& path, const EstimatorOptions& options,
+                     const std::function<std::ostream&()>& open_output, std::ostream* log) {
+  // A native trace directory is streamed (memory independent of its length); other formats
+  // are read whole by their reader, converted, then run the same way.
+  const bool native = io::detect_format(path) == io::RecordingFormat::walkcompass;
+  io::ReadReport report;
+  Trace trace;
+  if (native) {
+    trace.meta = io::read_meta(path);
+    if (log) *log << "walkcompass: " << path << ": walkcompass trace (streamed)\n";
+  } else {
+    io::ReadOptions ropts;
+    ropts.report = &report;
+    trace = io::read_recording(path, ropts);
+    if (log) {
+      *log << "walkcompass: " << path << ": " << io::to_string(report.format) << " recording\n";
+      for (const auto& note : report.notes) *log << "walkcompass:   converted: " << note << '\n';
+      for (const auto& ig : report.ignored) *log << "walkcompass:   not used: " << ig << '\n';
+    }
+  }
+  const EstimatorSettings settings = make_settings(options, trace.meta, /*quiet=*/log == nullptr);
+  Estimator est(settings);
+  RunSummary sum;
+  std::ostream& out = open_output();
+  io::write_step_header(out);
+  StepEvent e;
+  auto drain = [&] {
+    while (est.poll(e)) {
+      io::write_step_row(out, e);
+      ++sum.steps;
+      if (e.local) ++sum.with_estimate;
+      ++sum.placements[e.placement];
+    }
+  };
+  double t_first = 0.0, t_last = 0.0;
+  bool any = false;
+  auto push = [&](const SensorSample& s) {
+    if (!any) t_first = s.t;
+    any = true;
+    t_last = std::max(t_last, s.t);
+    est.push(s);
+    drain();
+  };
+  sum.samples[0] = trace.accelerometer.size();
+  sum.samples[1] = trace.gyroscope.size();
+  sum.samples[2] = trace.magnetometer.size();
+  if (native) {
+    const io::StreamCounts c = io::stream_samples(path, push);
+    for (int k = 0; k < 3; ++k) sum.samples[k] = c.samples[k];
+  } else {
+    for_each_merged(trace, push);
+  }
+  est.finish();
+  drain();
+  sum.rejected = est.rejected_samples();
+  sum.duration_s = any ? t_last - t_first : 0.0;
+  return sum;
+}
+
+}  // namespace walkcompass::cli
