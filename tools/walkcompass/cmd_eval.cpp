@@ -13,6 +13,8 @@
 
 #include "commands.hpp"
 #include "options.hpp"
+#include "parallel.hpp"
+#include "parallel.hpp"
 #include "walkcompass/estimator.hpp"
 #include "walkcompass/eval/evaluate.hpp"
 #include "walkcompass/io/input_error.hpp"
@@ -33,6 +35,7 @@ struct EvalOptions {
   bool no_events_in_json = false;
   bool strict = false;
   std::vector<std::string> drop_sensors;  ///< "gyroscope", "magnetometer": ignored when read
+  unsigned jobs = 0;
 };
 
 /// One recording to evaluate: a walkcompass trace directory (native) or any other recording
@@ -85,6 +88,42 @@ Trace load_trace(const EvalInput& in, const EvalOptions& o, io::InputSummary& su
   return trace;
 }
 
+struct TraceOutcome {
+  enum class Kind { scored, no_truth, failed } kind = Kind::failed;
+  eval::TraceResult result;
+  io::InputSummary summary;
+  std::string error;    // for report.failed / report.skipped
+  std::string message;  // for stderr
+};
+
+// Everything done for one recording (reads it, runs the estimator, scores it); no shared state,
+// so that recordings can be evaluated in parallel.
+TraceOutcome evaluate_one(const EvalInput& in, const EvalOptions& o,
+                          const eval::EvalSettings& eval_settings) {
+  TraceOutcome r;
+  try {
+    const Trace trace = load_trace(in, o, r.summary);
+    if (!trace.has_truth && !trace.has_steps) {
+      r.kind = TraceOutcome::Kind::no_truth;
+      r.error = "no truth or reference steps in the recording";
+      return r;
+    }
+    EstimatorOptions eo = o.est;
+    if (o.placement_from_meta) eo.placement = "meta";
+    const EstimatorSettings settings = make_settings(eo, trace.meta);
+    const std::vector<StepEvent> events = run_estimator(trace, settings);
+    r.result = eval::evaluate_trace(trace, events, eval_settings);
+    r.kind = TraceOutcome::Kind::scored;
+  } catch (const InputError& e) {
+    r.error = e.what();
+    r.message = std::string("walkcompass eval: cannot read trace: ") + e.what();
+  } catch (const std::exception& e) {
+    r.error = e.what();
+    r.message = "walkcompass eval: " + in.path + ": " + e.what();
+  }
+  return r;
+}
+
 void run_eval(const EvalOptions& o) {
   namespace fs = std::filesystem;
   const auto start = std::chrono::steady_clock::now();
@@ -114,10 +153,14 @@ void run_eval(const EvalOptions& o) {
   std::vector<EvalInput> inputs;
   for (const auto& [path, native] : found) inputs.push_back({path, native});
 
+  // Which traces to evaluate (in sorted order), then the per-trace work in parallel, each
+  // result in its own slot; the report is assembled in that order whatever --jobs is, so the
+  // output does not depend on it.
   std::size_t filtered_out = 0;
   std::size_t no_truth = 0;
   io::InputSummary totals;
   std::size_t with_rejections = 0, warnings = 0;
+  std::vector<EvalInput> todo;
   for (const auto& in : inputs) {
     const std::string& dir = in.path;
     if (!o.filter.empty() && dir.find(o.filter) == std::string::npos) {
@@ -131,31 +174,29 @@ void run_eval(const EvalOptions& o) {
       report.skipped.emplace_back(dir, "no truth.csv or steps.csv");
       continue;
     }
-    io::InputSummary summary;
-    try {
-      const Trace trace = load_trace(in, o, summary);
-      totals.add_counts(summary);
-      if (summary.rejected() > 0) {
-        ++with_rejections;
-        print_input_summary("walkcompass eval: ", dir, summary);
-      }
-      warnings += summary.warnings.size();
-      if (!trace.has_truth && !trace.has_steps) {
-        ++no_truth;
-        report.skipped.emplace_back(dir, "no truth or reference steps in the recording");
-        continue;
-      }
-      EstimatorOptions eo = o.est;
-      if (o.placement_from_meta) eo.placement = "meta";
-      const EstimatorSettings settings = make_settings(eo, trace.meta);
-      const std::vector<StepEvent> events = run_estimator(trace, settings);
-      report.traces.push_back(eval::evaluate_trace(trace, events, report.settings));
-    } catch (const InputError& e) {
-      std::cerr << "walkcompass eval: cannot read trace: " << e.what() << '\n';
-      report.failed.emplace_back(dir, e.what());
-    } catch (const std::exception& e) {
-      std::cerr << "walkcompass eval: " << dir << ": " << e.what() << '\n';
-      report.failed.emplace_back(dir, e.what());
+    todo.push_back(in);
+  }
+  std::vector<TraceOutcome> outcomes(todo.size());
+  parallel_for(todo.size(), job_count(o.jobs, todo.size()), [&](std::size_t i) {
+    outcomes[i] = evaluate_one(todo[i], o, report.settings);
+  });
+  for (std::size_t i = 0; i < todo.size(); ++i) {
+    auto& r = outcomes[i];
+    const std::string& dir = todo[i].path;
+    totals.add_counts(r.summary);
+    if (r.summary.rejected() > 0) {
+      ++with_rejections;
+      print_input_summary("walkcompass eval: ", dir, r.summary);
+    }
+    warnings += r.summary.warnings.size();
+    if (r.kind == TraceOutcome::Kind::scored) {
+      report.traces.push_back(std::move(r.result));
+    } else if (r.kind == TraceOutcome::Kind::no_truth) {
+      ++no_truth;
+      report.skipped.emplace_back(dir, std::move(r.error));
+    } else {
+      std::cerr << r.message << '\n';
+      report.failed.emplace_back(dir, std::move(r.error));
     }
   }
 
@@ -247,6 +288,10 @@ void register_eval(CLI::App& app) {
                   "no heading), to measure what it costs; may be repeated")
       ->check(CLI::IsMember({"gyroscope", "magnetometer"}));
   add_strict_option(*sub, opts->strict);
+  sub->add_option("-j,--jobs", opts->jobs,
+                  "traces evaluated at once (0 = one per hardware thread); the output is the "
+                  "same for any value")
+      ->capture_default_str();
   sub->callback([opts] { run_eval(*opts); });
 }
 

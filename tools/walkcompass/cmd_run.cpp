@@ -1,14 +1,11 @@
 // walkcompass run TRACE [-o FILE]: the walking direction at every heel strike, as CSV.
 #include <fstream>
 #include <iostream>
-#include <map>
 #include <memory>
 
 #include "commands.hpp"
 #include "options.hpp"
-#include "walkcompass/estimator.hpp"
-#include "walkcompass/io/recording.hpp"
-#include "walkcompass/io/trace_io.hpp"
+#include "run_trace.hpp"
 
 namespace walkcompass::cli {
 
@@ -59,69 +56,18 @@ void register_run(CLI::App& app) {
       "A phone that never walks gives the header only and 'no steps found' on stderr (exit 0).\n"
       "Exit codes: 0 done, 2 bad input (missing or empty file, bad header, --strict rejection).");
   cmd->callback([args] {
-    // A native trace directory is streamed (memory independent of its length); other formats
-    // are read whole by their reader, converted, then run the same way.
-    const bool native = io::detect_format(args->trace) == io::RecordingFormat::walkcompass;
-    io::ReadReport report;
-    io::InputSummary summary;
-    io::ReadOptions ropts;
-    ropts.strict = args->strict;
-    ropts.summary = &summary;
-    Trace trace;
-    if (native) {
-      trace.meta = io::read_meta(args->trace);
-      std::cerr << "walkcompass: " << args->trace << ": walkcompass trace (streamed)\n";
-    } else {
-      ropts.report = &report;
-      trace = io::read_recording(args->trace, ropts);
-      std::cerr << "walkcompass: " << args->trace << ": " << io::to_string(report.format)
-                << " recording\n";
-      for (const auto& note : report.notes)
-        std::cerr << "walkcompass:   converted: " << note << '\n';
-      for (const auto& ig : report.ignored) std::cerr << "walkcompass:   not used: " << ig << '\n';
-    }
-    EstimatorSettings settings = make_settings(args->est, trace.meta, /*quiet=*/false);
-    Estimator est(settings);
     std::ofstream file;
-    std::ostream* out = &std::cout;
-    if (args->output != "-") {
+    auto open_output = [&]() -> std::ostream& {
+      if (args->output == "-") return std::cout;
       file.open(args->output);
       if (!file) throw std::runtime_error("cannot write " + args->output);
-      out = &file;
-    }
-    io::write_step_header(*out);
-    std::size_t steps = 0, with_estimate = 0;
-    std::map<Placement, std::size_t> placements;
-    StepEvent e;
-    auto drain = [&] {
-      while (est.poll(e)) {
-        io::write_step_row(*out, e);
-        ++steps;
-        if (e.local) ++with_estimate;
-        ++placements[e.placement];
-      }
+      return file;
     };
-    std::size_t gaps_said = 0;
-    auto push = [&](const SensorSample& s) {
-      est.push(s);
-      if (est.gap_resets() != gaps_said) {
-        gaps_said = est.gap_resets();
-        std::cerr << "walkcompass: " << args->trace << ": " << to_string(s.kind) << " gap of "
-                  << est.last_gap_length() << " s before t = " << est.last_gap_t()
-                  << " s: estimator state reset\n";
-      }
-      drain();
-    };
-    std::size_t counts[3] = {trace.accelerometer.size(), trace.gyroscope.size(),
-                             trace.magnetometer.size()};
-    if (native) {
-      const io::StreamCounts c = io::stream_samples(args->trace, push, ropts);
-      for (int k = 0; k < 3; ++k) counts[k] = c.samples[k];
-    } else {
-      for_each_merged(trace, push);
-    }
-    est.finish();
-    drain();
+    io::InputSummary summary;
+    const RunSummary sum =
+        run_trace(args->trace, args->est, open_output, &std::cerr, args->strict, &summary);
+    const std::size_t* counts = sum.samples;
+    const std::size_t steps = sum.steps, with_estimate = sum.with_estimate;
     print_input_summary("walkcompass: ", args->trace, summary);
     if (counts[1] == 0)
       std::cerr << "walkcompass: warning: " << args->trace
@@ -132,12 +78,12 @@ void register_run(CLI::App& app) {
                 << " has no magnetometer: local walking direction only (heading_deg empty)\n";
     std::cerr << "walkcompass: " << args->trace << ": estimator used " << counts[0]
               << " accelerometer, " << counts[1] << " gyroscope, " << counts[2]
-              << " magnetometer samples; ignored " << est.rejected_samples()
-              << " (out of time order or not finite); " << est.gap_resets()
+              << " magnetometer samples; ignored " << sum.rejected
+              << " (out of time order or not finite); " << sum.gap_resets
               << " reset(s) by a sensor gap\n";
     std::cerr << "walkcompass: " << steps << " heel strikes, " << with_estimate
               << " with a walking direction; placement:";
-    for (auto [p, n] : placements) std::cerr << ' ' << to_string(p) << '=' << n;
+    for (auto [p, n] : sum.placements) std::cerr << ' ' << to_string(p) << '=' << n;
     std::cerr << '\n';
     if (steps == 0)
       std::cerr << "walkcompass: no steps found (the phone never walked? only the header was "

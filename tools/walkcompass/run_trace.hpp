@@ -1,0 +1,37 @@
+// What `walkcompass run` does to one recording, shared by `run` and `batch`: read (a native
+// trace directory is streamed), estimate, write the step CSV.
+#pragma once
+
+#include <cstddef>
+#include <functional>
+#include <map>
+#include <ostream>
+#include <string>
+
+#include "options.hpp"
+#include "walkcompass/io/input_summary.hpp"
+#include "walkcompass/types.hpp"
+
+namespace walkcompass::cli {
+
+struct RunSummary {
+  std::size_t steps = 0;
+  std::size_t with_estimate = 0;
+  std::size_t samples[3] = {0, 0, 0};  ///< accelerometer, gyroscope, magnetometer
+  std::size_t rejected = 0;  ///< samples the estimator ignored (out of time order, not finite)
+  std::size_t gap_resets = 0;  ///< estimator resets by a sensor gap
+  double duration_s = 0.0;  ///< first to last sample time of the recording
+  std::map<Placement, std::size_t> placements;
+};
+
+/// Runs the estimator over the recording at `path` (any supported format) and writes the step
+/// CSV (header and one row per heel strike) to the stream `open_output` returns (called once the
+/// recording was found and read or opened, so that bad input creates no output). `log`: where the diagnostics of `run` go
+/// (format, conversions, counts, the magnetic-north notice); nullptr = silent. Throws
+/// InputError on bad input. `strict`: any rejected row is an error (InputError). `input`, when
+/// given, receives the rows read, used and rejected per sensor (docs/bad-input.md).
+RunSummary run_trace(const std::string& path, const EstimatorOptions& options,
+                     const std::function<std::ostream&()>& open_output, std::ostream* log,
+                     bool strict = false, io::InputSummary* input = nullptr);
+
+}  // namespace walkcompass::cli
