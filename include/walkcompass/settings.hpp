@@ -94,6 +94,10 @@ struct LocalDirectionSettings {
   /// (docs/accuracy.md, "Palm screen-axis prior").
   double palm_axis_prior = 0.0;
   double palm_axis_gate_deg = 40.0;  ///< deg, beyond this from every screen axis: no prior
+  /// 1-sigma of an estimate = sigma_per_spread x the median angle (deg) of the filtered steps
+  /// from it, at least sigma_floor_deg (StepEvent::local_sigma_deg; docs/global.md)
+  double sigma_per_spread = 1.56;
+  double sigma_floor_deg = 5.0;  ///< deg
   int turn_holdoff_steps = 0;  ///< steps after such a stride that give no estimate either (2 cost 1-2 deg on inria)
 };
 

@@ -127,6 +127,8 @@ typedef struct wc_step_event {
   double heading_deg;      /**< degrees clockwise from true north; NaN when has_heading is 0 */
   double heading_sigma_deg;   /**< degrees, 1-sigma of heading_deg; NaN when not set */
   double compass_heading_deg; /**< degrees, raw-compass baseline; NaN when not set */
+  double local_sigma_deg;  /**< degrees, 1-sigma of local (from the spread of the steps it
+                                combines); NaN when has_local is 0 */
 } wc_step_event;
 
 /** Opaque estimator handle. */

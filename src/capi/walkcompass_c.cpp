@@ -245,6 +245,7 @@ int wc_poll(wc_estimator* h, wc_step_event* out) {
     out->heading_deg = e.heading_deg.value_or(nan);
     out->heading_sigma_deg = e.heading_sigma_deg.value_or(nan);
     out->compass_heading_deg = e.compass_heading_deg.value_or(nan);
+    out->local_sigma_deg = e.local_sigma_deg.value_or(nan);
     ok(h);
     return 1;
   } catch (const std::bad_alloc&) {

@@ -104,6 +104,7 @@ struct Estimator::Impl {
     same.reserve(kMaxHistorySteps);
     median_scratch.reserve(kMaxHistorySteps);
     relevel_scratch.reserve(buffer.capacity());
+    spread_scratch.reserve(kMaxHistorySteps);
   }
 
   EstimatorSettings settings;
@@ -118,6 +119,7 @@ struct Estimator::Impl {
   RingBuffer<LevelledSample, kMirrorHistory> buffer;
   std::vector<LevelledSample> window_scratch;  // a window that wraps (capacity fixed)
   std::vector<LevelledSample> relevel_scratch;
+  std::vector<double> spread_scratch;
   RingBuffer<PendingStep> pending;  // heel strikes waiting for the samples that follow them
   RingBuffer<DoneStep> done;        // the last kMaxHistorySteps steps' raw directions
   RingBuffer<StepEvent> out;        // events not yet polled
@@ -385,6 +387,7 @@ struct Estimator::Impl {
       if (vote < 0) axis = -axis;
       if (e.placement == Placement::palm) axis = apply_axis_prior(axis, e.gravity_dir);
       e.local = axis;
+      e.local_sigma_deg = local_sigma(axis);
     } else {
       e.flags |= kStepWarmingUp;
     }
@@ -416,6 +419,19 @@ struct Estimator::Impl {
     q_at_t = r * q_at_t;
   }
 
+  // 1-sigma of the local direction: the median angle of the filtered steps from the result,
+  // scaled so that on the fit user's traces ~68% of the errors fall within it (docs/global.md,
+  // "Honest sigma"): the filter's output errs mostly by what its steps disagree on.
+  double local_sigma(const Vec3& axis) {
+    spread_scratch.clear();
+    for (const auto& v : same)
+      spread_scratch.push_back(std::acos(std::clamp(std::abs(v.dot(axis)), 0.0, 1.0)) / kPi * 180.0);
+    if (spread_scratch.empty()) return settings.local.sigma_floor_deg;
+    auto mid = spread_scratch.begin() + static_cast<std::ptrdiff_t>(spread_scratch.size() / 2);
+    std::nth_element(spread_scratch.begin(), mid, spread_scratch.end());
+    return std::max(settings.local.sigma_floor_deg, settings.local.sigma_per_spread * *mid);
+  }
+
   // Palm prior: a phone held in the palm is looked at, so it is held square to the walk, one of
   // its screen axes (+-x, +-y; on the corpus +y) near the walking direction. Pull the estimate
   // toward the nearest levelled screen axis when it lies within the gate. The sign stays the
@@ -445,7 +461,7 @@ struct Estimator::Impl {
     if (walk.norm() < 1e-9) return;
     walk.normalize();
     global.update_step(e.t, walk, q_at_t);
-    if (auto h = global.heading(e.t, walk, q_at_t)) apply_heading(e, *h);
+    if (auto h = global.heading(e.t, walk, q_at_t, e.local_sigma_deg)) apply_heading(e, *h);
   }
 
   void finish() {

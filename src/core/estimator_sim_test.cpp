@@ -2,6 +2,9 @@
 // walking backward (issue 2 targets), every placement, phone at a random orientation.
 #include <gtest/gtest.h>
 
+#include <algorithm>
+#include <cmath>
+
 #include "walkcompass/estimator.hpp"
 #include "walkcompass/eval/metrics.hpp"
 #include "walkcompass/sim/simulator.hpp"
@@ -107,6 +110,57 @@ TEST_P(EstimatorSim, StraightWalkIsAccurate) {
   std::vector<double> e;
   for (const auto& sc : scored) e.push_back(sc.error_deg);
   EXPECT_LT(eval::median(e), 10.0);
+}
+
+// Honest sigma (docs/global.md): every estimate carries a 1-sigma from the spread of the steps it
+// combines, at least the floor; noisier sensors give a larger one; the heading's sigma contains it;
+// and the stated sigma covers a sensible share of the actual errors (a 1-sigma, not a bound).
+TEST(EstimatorSigma, LocalSigmaFollowsTheSpreadOfTheSteps) {
+  auto run = [](double accel_noise, double& median_sigma, double& covered) {
+    sim::SimSettings s;
+    s.seed = 5;
+    s.placement = Placement::pocket;
+    s.accel_noise_mps2 = accel_noise;
+    s.path = sim::parse_path("stand:1,walk:40", 0.0);
+    const Trace trace = sim::simulate(s);
+    EstimatorSettings es;
+    es.placement.forced = Placement::pocket;
+    std::vector<double> sigmas;
+    std::size_t n = 0, within = 0;
+    for (const auto& e : run_estimator(trace, es)) {
+      ASSERT_EQ(e.local.has_value(), e.local_sigma_deg.has_value());
+      if (!e.local) continue;
+      ASSERT_TRUE(std::isfinite(*e.local_sigma_deg));
+      EXPECT_GE(*e.local_sigma_deg, es.local.sigma_floor_deg);
+      if (e.heading_sigma_deg) {
+        EXPECT_GE(*e.heading_sigma_deg, *e.local_sigma_deg);
+      }
+      sigmas.push_back(*e.local_sigma_deg);
+      auto truth = eval::truth_at(trace.truth, e.t);
+      if (!truth || !truth->valid || !truth->local) continue;
+      ++n;
+      if (eval::horizontal_angle_deg(*e.local, *truth->local, e.gravity_dir) <= *e.local_sigma_deg)
+        ++within;
+    }
+    ASSERT_GT(sigmas.size(), 30u);
+    ASSERT_GT(n, 30u);
+    std::nth_element(sigmas.begin(), sigmas.begin() + static_cast<std::ptrdiff_t>(sigmas.size() / 2),
+                     sigmas.end());
+    median_sigma = sigmas[sigmas.size() / 2];
+    covered = static_cast<double>(within) / static_cast<double>(n);
+  };
+  double clean_sigma = 0, clean_cov = 0, noisy_sigma = 0, noisy_cov = 0;
+  run(0.03, clean_sigma, clean_cov);
+  run(1.5, noisy_sigma, noisy_cov);
+  EXPECT_GT(noisy_sigma, 1.5 * clean_sigma) << clean_sigma << " vs " << noisy_sigma;
+  RecordProperty("clean_median_sigma_deg", std::to_string(clean_sigma));
+  RecordProperty("noisy_median_sigma_deg", std::to_string(noisy_sigma));
+  // With noise the spread dominates and the sigma covers most errors. Clean, the simulated pocket
+  // has a constant bias of ~5.5 deg that no spread can reveal (its steps agree): the sigma sits
+  // at the floor there and covers few errors, as docs/global.md says; not asserted.
+  EXPECT_GT(noisy_cov, 0.6) << noisy_sigma;
+  EXPECT_LT(noisy_cov, 0.98) << noisy_sigma;  // a 1-sigma, not a bound
+  static_cast<void>(clean_cov);
 }
 
 INSTANTIATE_TEST_SUITE_P(Placements, EstimatorSim,

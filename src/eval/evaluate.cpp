@@ -95,12 +95,12 @@ std::vector<std::string> stats_cells(const ErrorStats& s) {
   return {num(s.n),          fmt(s.median, 1),          fmt(s.p75, 1),
           fmt(s.p90, 1),     pct(s.flip_share),         "",  // coverage filled by the caller
           num(s.n_straight), fmt(s.median_straight, 1), fmt(s.p75_straight, 1),
-          fmt(s.p90_straight, 1), pct(s.flip_share_straight)};
+          fmt(s.p90_straight, 1), pct(s.flip_share_straight), "-"};  // 1-sigma: by the caller
 }
 
 std::vector<std::string> stats_header() {
   return {"n", "median", "p75", "p90", ">90° %", "coverage %", "n_s", "median_s", "p75_s", "p90_s",
-          ">90°_s %"};
+          ">90°_s %", "in 1σ %"};
 }
 
 void print_legend(std::ostream& out, const EvalSettings& s) {
@@ -112,7 +112,9 @@ void print_legend(std::ostream& out, const EvalSettings& s) {
       << "with an estimate at most " << fmt(s.coverage_max_age, 1) << " s old, after the first "
       << s.coverage_warmup_steps << " steps of each walk. _s = straight walking only (truth "
       << "heading changes < " << fmt(s.straight_max_change_deg, 0) << "° over ±"
-      << fmt(s.straight_half_window, 1) << " s). Baselines are scored at the same events; "
+      << fmt(s.straight_half_window, 1) << " s). in 1σ % = share of errors at most the event's "
+      << "stated local_sigma_deg (68% for an honest 1-sigma). Baselines are scored at the same "
+      << "events; "
       << "\"PCA, oracle sign\" takes its sign from the truth (at most 90° off).\n\n";
 }
 
@@ -452,6 +454,7 @@ TraceResult evaluate_trace(const Trace& trace, const std::vector<StepEvent>& eve
       s.straight = is_straight(trace.truth, e.t, settings.straight_half_window,
                                settings.straight_max_change_deg);
       s.error_deg = err;
+      s.sigma_deg = e.local_sigma_deg;
       r.scored.push_back(s);
       truth_local.push_back(ta->local);
       scored_events.push_back(&e);
@@ -549,6 +552,16 @@ TraceResult evaluate_trace(const Trace& trace, const std::vector<StepEvent>& eve
   return r;
 }
 
+double sigma_coverage(const std::vector<ScoredEvent>& scored) {
+  std::size_t with = 0, in = 0;
+  for (const auto& s : scored) {
+    if (!s.sigma_deg) continue;
+    ++with;
+    if (s.error_deg <= *s.sigma_deg) ++in;
+  }
+  return share(in, with);
+}
+
 // ---- groups --------------------------------------------------------------------------------
 
 std::vector<GroupResult> aggregate(const std::vector<TraceResult>& traces,
@@ -556,6 +569,7 @@ std::vector<GroupResult> aggregate(const std::vector<TraceResult>& traces,
   struct Pool {
     GroupResult g;
     std::map<std::string, std::pair<std::vector<double>, std::vector<char>>> errors;
+    std::size_t with_sigma = 0, in_sigma = 0;
   };
   std::map<std::tuple<std::string, std::string, std::string>, Pool> pools;
   for (const auto& t : traces) {
@@ -573,6 +587,10 @@ std::vector<GroupResult> aggregate(const std::vector<TraceResult>& traces,
       p.errors[name];  // the method exists in this group even when it scored nothing
     }
     for (const auto& s : t.scored) {
+      if (s.sigma_deg) {
+        ++p.with_sigma;
+        if (s.error_deg <= *s.sigma_deg) ++p.in_sigma;
+      }
       const char st = s.straight ? 1 : 0;
       auto& wc = p.errors[kMethodWalkCompass];
       wc.first.push_back(s.error_deg);
@@ -604,6 +622,7 @@ std::vector<GroupResult> aggregate(const std::vector<TraceResult>& traces,
       p.g.methods[name] = error_stats(ev.first, ev.second, settings.flip_threshold_deg);
     }
     p.g.method_order = ordered_methods(p.g.methods);
+    p.g.local_sigma_coverage = share(p.in_sigma, p.with_sigma);
     out.push_back(std::move(p.g));
   }
   return out;
@@ -648,6 +667,7 @@ void print_local_table(std::ostream& out, const std::vector<GroupResult>& groups
       std::vector<std::string> row = {g.dataset, placement, name, num(g.traces)};
       auto cells = stats_cells(stats);
       cells[5] = name == kMethodWalkCompass ? pct(g.coverage.share()) : "-";
+      if (name == kMethodWalkCompass) cells.back() = pct(g.local_sigma_coverage);
       row.insert(row.end(), cells.begin(), cells.end());
       table.add(std::move(row));
     }
@@ -674,6 +694,7 @@ void print_trace_table(std::ostream& out, const std::vector<TraceResult>& traces
       std::vector<std::string> row = {t.dataset, t.trace, t.placement_label, name, num(t.events)};
       auto cells = stats_cells(stats);
       cells[5] = name == kMethodWalkCompass ? pct(t.coverage.share()) : "-";
+      if (name == kMethodWalkCompass) cells.back() = pct(sigma_coverage(t.scored));
       row.insert(row.end(), cells.begin(), cells.end());
       table.add(std::move(row));
     }
@@ -820,7 +841,8 @@ void write_json(std::ostream& out, const EvalReport& report, bool with_events) {
                          {"traces", g.traces},
                          {"traces_with_local_truth", g.traces_with_local_truth},
                          {"methods", json_methods(g.methods, g.method_order)},
-                         {"coverage", json_of(g.coverage)}};
+                         {"coverage", json_of(g.coverage)},
+                         {"local_sigma_coverage", jnum(g.local_sigma_coverage)}};
     if (!g.os.empty()) jg["os"] = g.os;
     if (g.step_match) {
       jg["steps"] = json_of(*g.step_match);
@@ -872,6 +894,7 @@ void write_json(std::ostream& out, const EvalReport& report, bool with_events) {
                              {"straight", e.straight},
                              {"error_deg", jnum(e.error_deg)}};
         je["pca_error_deg"] = e.pca_error_deg ? jnum(*e.pca_error_deg) : nlohmann::json(nullptr);
+        je["local_sigma_deg"] = e.sigma_deg ? jnum(*e.sigma_deg) : nlohmann::json(nullptr);
         if (t.placement_label == "palm") {
           je["device_y_error_deg"] =
               e.device_y_error_deg ? jnum(*e.device_y_error_deg) : nlohmann::json(nullptr);

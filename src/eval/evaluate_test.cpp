@@ -75,6 +75,19 @@ std::vector<StepEvent> events_every_half_second(double t0, double t1,
   return ev;
 }
 
+TEST(SigmaCoverage, ShareOfErrorsWithinTheStatedSigma) {
+  std::vector<eval::ScoredEvent> scored(4);
+  scored[0].error_deg = 3.0;
+  scored[0].sigma_deg = 5.0;   // within
+  scored[1].error_deg = 8.0;
+  scored[1].sigma_deg = 5.0;   // beyond
+  scored[2].error_deg = 5.0;
+  scored[2].sigma_deg = 5.0;   // on the edge: within
+  scored[3].error_deg = 1.0;   // states no sigma: not counted
+  EXPECT_DOUBLE_EQ(eval::sigma_coverage(scored), 2.0 / 3.0);
+  EXPECT_TRUE(std::isnan(eval::sigma_coverage({scored[3]})));
+}
+
 TEST(EvaluateTrace, PerfectEstimatorScoresZero) {
   const Trace tr = straight_trace(20.0, Vec3::UnitY());
   const auto ev = events_every_half_second(1.05, 18.05, Vec3::UnitY());

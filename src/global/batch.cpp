@@ -43,7 +43,7 @@ std::vector<std::optional<GlobalHeading>> headings_for(const Trace& trace,
         if (w.norm() > 1e-9) {
           w.normalize();
           gd.update_step(e.t, w, q);
-          out[order[k]] = gd.heading(e.t, w, q);
+          out[order[k]] = gd.heading(e.t, w, q, e.local_sigma_deg);
         }
       }
       ++k;

@@ -397,7 +397,8 @@ void GlobalDirection::update_step(double t, const Vec3& walk_level, const Quat& 
 }
 
 std::optional<GlobalHeading> GlobalDirection::heading(double t, const Vec3& walk_level,
-                                                      const Quat& device_to_level) const {
+                                                      const Quat& device_to_level,
+                                                      std::optional<double> local_sigma_deg) const {
   const Impl& m = *impl_;
   const Vec3 w(walk_level.x(), walk_level.y(), 0.0);
   if (w.norm() < 1e-9) return std::nullopt;
@@ -408,7 +409,8 @@ std::optional<GlobalHeading> GlobalDirection::heading(double t, const Vec3& walk
   h.source = m.s.source;
   h.heading_deg = wrap_360((azimuth(w) - n->first) / kDeg + decl);
   const double sn = n->second / kDeg;
-  h.sigma_deg = std::sqrt(sn * sn + m.s.local_sigma_deg * m.s.local_sigma_deg);
+  const double sl = local_sigma_deg.value_or(m.s.local_sigma_deg);
+  h.sigma_deg = std::sqrt(sn * sn + sl * sl);
   if (const auto ca = m.compass_azimuth()) {
     h.compass_heading_deg = wrap_360((azimuth(w) - *ca) / kDeg + decl);
   }

@@ -444,7 +444,7 @@ void write_trace(const Trace& trace, const std::string& dir) {
 }
 
 void write_step_header(std::ostream& out) {
-  out << kStepCsvHeader << ",north_x,north_y,north_z,north_source,step_period,impact,flags\n";
+  out << kStepCsvHeader << ",north_x,north_y,north_z,north_source,step_period,impact,flags,local_sigma_deg\n";
 }
 
 void write_step_row(std::ostream& out, const StepEvent& e) {
@@ -477,6 +477,8 @@ void write_step_row(std::ostream& out, const StepEvent& e) {
   detail::append_fixed(s, e.impact, 4);
   s += ',';
   s += std::to_string(e.flags);
+  s += ',';
+  if (e.local_sigma_deg) detail::append_fixed(s, *e.local_sigma_deg, 2);
   s += '\n';
   out.write(s.data(), static_cast<std::streamsize>(s.size()));
 }

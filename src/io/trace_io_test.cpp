@@ -677,7 +677,7 @@ TEST(WriteTrace, OptionalPartsAbsentAndStaleFilesRemoved) {
 TEST(StepCsv, HeaderAndRows) {
   std::ostringstream out;
   io::write_step_header(out);
-  EXPECT_EQ(out.str(), std::string(io::kStepCsvHeader) + ",north_x,north_y,north_z,north_source,step_period,impact,flags\n");
+  EXPECT_EQ(out.str(), std::string(io::kStepCsvHeader) + ",north_x,north_y,north_z,north_source,step_period,impact,flags,local_sigma_deg\n");
 
   StepEvent e;
   e.t = 12.345678;
@@ -689,12 +689,13 @@ TEST(StepCsv, HeaderAndRows) {
   e.flags = walkcompass::kStepWarmingUp | walkcompass::kStepNoGyroscope;
   std::ostringstream a;
   io::write_step_row(a, e);
-  EXPECT_EQ(a.str(), "12.3457,7,secondary,pocket,,,,,,,,,,,0.5500,4.2500,3\n");
+  EXPECT_EQ(a.str(), "12.3457,7,secondary,pocket,,,,,,,,,,,0.5500,4.2500,3,\n");
 
   e.local = Vec3(0.6, -0.8, 0.0);
   e.heading_deg = 123.4;
   e.heading_sigma_deg = 5.0;
   e.compass_heading_deg = 120.0;
+  e.local_sigma_deg = 7.25;
   e.leg = Leg::primary;
   std::ostringstream b;
   io::write_step_row(b, e);
@@ -703,6 +704,7 @@ TEST(StepCsv, HeaderAndRows) {
   // Same number of fields as the header.
   const auto commas = [](const std::string& s) { return std::count(s.begin(), s.end(), ','); };
   EXPECT_EQ(commas(row), commas(out.str()));
+  EXPECT_NE(row.find(",7.25\n"), std::string::npos) << row;  // local_sigma_deg, last
 }
 
 // ---- find_traces ----------------------------------------------------------------------------

@@ -172,10 +172,11 @@ static void write_event(FILE* f, const wc_step_event* e) {
           e->local[0], e->local[1], e->local[2], e->gravity_dir[0], e->gravity_dir[1],
           e->gravity_dir[2], e->step_period, e->impact, (unsigned)e->flags);
   /* Absent headings are NaN; written as 0 so that both sides print them alike. */
-  fprintf(f, " %d %.17g %.17g %d %.17g\n", (int)e->has_heading,
+  fprintf(f, " %d %.17g %.17g %d %.17g %.17g\n", (int)e->has_heading,
           e->has_heading ? e->heading_deg : 0.0,
           isnan(e->heading_sigma_deg) ? 0.0 : e->heading_sigma_deg, (int)e->has_compass_heading,
-          e->has_compass_heading ? e->compass_heading_deg : 0.0);
+          e->has_compass_heading ? e->compass_heading_deg : 0.0,
+          isnan(e->local_sigma_deg) ? 0.0 : e->local_sigma_deg);
 }
 
 static int same_event(const wc_step_event* a, const wc_step_event* b) {
@@ -185,7 +186,8 @@ static int same_event(const wc_step_event* a, const wc_step_event* b) {
       a->impact != b->impact || a->has_heading != b->has_heading ||
       a->has_compass_heading != b->has_compass_heading ||
       (a->has_heading && a->heading_deg != b->heading_deg) ||
-      (a->has_compass_heading && a->compass_heading_deg != b->compass_heading_deg))
+      (a->has_compass_heading && a->compass_heading_deg != b->compass_heading_deg) ||
+      (a->has_local && a->local_sigma_deg != b->local_sigma_deg))
     return 0;
   for (k = 0; k < 3; ++k)
     if (a->local[k] != b->local[k] || a->gravity_dir[k] != b->gravity_dir[k]) return 0;

@@ -65,9 +65,10 @@ int main(int argc, char** argv) {
                    e.local ? 1 : 0, local.x(), local.y(), local.z(), e.gravity_dir.x(),
                    e.gravity_dir.y(), e.gravity_dir.z(), e.step_period, e.impact,
                    static_cast<unsigned>(e.flags));
-      std::fprintf(out, " %d %.17g %.17g %d %.17g\n", e.heading_deg ? 1 : 0,
+      std::fprintf(out, " %d %.17g %.17g %d %.17g %.17g\n", e.heading_deg ? 1 : 0,
                    e.heading_deg.value_or(0.0), e.heading_sigma_deg.value_or(0.0),
-                   e.compass_heading_deg ? 1 : 0, e.compass_heading_deg.value_or(0.0));
+                   e.compass_heading_deg ? 1 : 0, e.compass_heading_deg.value_or(0.0),
+                   e.local_sigma_deg.value_or(0.0));
     }
     if (std::fclose(out) != 0) return 1;
     std::printf("reference_events: %zu events\n", events.size());

@@ -23,14 +23,15 @@ void register_run(CLI::App& app) {
       "                    empty for the first steps, until an estimate exists\n"
       "  heading_deg       walking heading, degrees clockwise from true north, [0, 360)\n"
       "                    (from magnetic north when no location/date is known)\n"
-      "  heading_sigma_deg its 1-sigma, degrees\n"
+      "  heading_sigma_deg its 1-sigma, degrees (local and north sigmas in quadrature)\n"
       "  compass_heading_deg  the same walking direction with the raw compass as north\n"
       "  north_x,_y,_z     estimated magnetic north, unit vector, phone frame at t\n"
       "  north_source      complementary | fusion | imt | compass (see --north)\n"
       "  step_period       s, current time between heel strikes\n"
       "  impact            m/s^2, heel-strike peak height\n"
       "  flags             bit set: 1 warming up, 2 no gyroscope, 4 reset by a sensor gap,\n"
-      "                    16 turning too fast (median of earlier steps), 32 stride incomplete");
+      "                    16 turning too fast (median of earlier steps), 32 stride incomplete\n"
+      "  local_sigma_deg   deg, 1-sigma of local_* (spread of the steps it combines, >= 5)");
   struct Args {
     std::string trace;
     std::string output = "-";

@@ -58,7 +58,12 @@ struct ScoredEvent {
   double error_deg = 0.0;                  ///< walkcompass, [0, 180]
   std::optional<double> pca_error_deg;     ///< PCA, oracle sign, [0, 90]; empty if not computable
   std::optional<double> device_y_error_deg;///< device y axis; palm traces only
+  std::optional<double> sigma_deg;         ///< the event's local_sigma_deg (its stated 1-sigma)
 };
+
+/// Share of `scored` whose walkcompass error is at most the event's stated 1-sigma, over the
+/// events that state one; NaN when none does.
+[[nodiscard]] double sigma_coverage(const std::vector<ScoredEvent>& scored);
 
 /// Error statistics of one method over a set of scored events. Percentiles in degrees, shares
 /// in [0, 1]; NaN when n (or n_straight) is 0.
@@ -177,6 +182,7 @@ struct GroupResult {
   std::optional<StepMatch> step_match;  ///< pooled over traces with steps.csv
   std::size_t true_steps = 0;
   std::size_t detected_steps = 0;
+  double local_sigma_coverage = 0.0;  ///< sigma_coverage of the pooled events (NaN: none)
 };
 
 /// Groups per (dataset, placement label[, os]), sorted by dataset then placement label.

@@ -40,8 +40,8 @@ struct GlobalDirectionSettings {
   double reference_dip_deg = 0.0;   ///< deg, WMM inclination at the site (positive down)
   double complementary_tau = 10.0;  ///< s, time constant of the complementary baseline
   double compass_average = 1.0;     ///< s, averaging of the raw compass baseline
-  /// deg, 1-sigma of the local walking direction, combined in quadrature into every heading's
-  /// sigma (the local estimator's typical error, docs/accuracy.md)
+  /// deg, 1-sigma of the local walking direction, combined in quadrature into a heading's sigma
+  /// when the step brings none of its own (StepEvent::local_sigma_deg; docs/global.md)
   double local_sigma_deg = 10.0;
   double compass_sigma_deg = 15.0;        ///< deg, stated 1-sigma of the compass baseline's north
   double complementary_sigma_deg = 10.0;  ///< deg, stated 1-sigma of the complementary's north
@@ -105,9 +105,12 @@ class GlobalDirection {
   /// A step's walking direction (levelled frame, horizontal unit) at heel-strike time t, with the
   /// attitude then (for IMT: the phone's positions advance one step length along it).
   void update_step(double t, const Vec3& walk_level, const Quat& device_to_level);
-  /// The heading of `walk_level` at time t; empty until north is known.
-  [[nodiscard]] std::optional<GlobalHeading> heading(double t, const Vec3& walk_level,
-                                                     const Quat& device_to_level) const;
+  /// The heading of `walk_level` at time t; empty until north is known. `local_sigma_deg`: the
+  /// walking direction's own 1-sigma (deg, StepEvent::local_sigma_deg), combined in quadrature
+  /// with north's; empty: settings().local_sigma_deg.
+  [[nodiscard]] std::optional<GlobalHeading> heading(
+      double t, const Vec3& walk_level, const Quat& device_to_level,
+      std::optional<double> local_sigma_deg = std::nullopt) const;
   void reset();
   [[nodiscard]] const GlobalDirectionSettings& settings() const noexcept;
 

@@ -58,7 +58,7 @@ inline constexpr const char* kStepCsvHeader =
     "compass_heading_deg";
 
 /// Writes the header line of the run output (kStepCsvHeader plus the extra columns
-/// "north_x,north_y,north_z,north_source,step_period,impact,flags").
+/// "north_x,north_y,north_z,north_source,step_period,impact,flags,local_sigma_deg").
 void write_step_header(std::ostream& out);
 /// Writes one row of the run output; empty optionals become empty fields.
 void write_step_row(std::ostream& out, const StepEvent& e);
