@@ -100,3 +100,11 @@ add_test(NAME cli.eval_jobs_identical COMMAND sh -c
   ${WC} ${SAMPLE} ${CMAKE_CURRENT_BINARY_DIR}/sim_trace)
 set_tests_properties(cli.eval_jobs_identical PROPERTIES LABELS cli FIXTURES_REQUIRED sim_trace
   PASS_REGULAR_EXPRESSION "identical")
+
+# walkcompass run --smooth: the same steps and local directions as run, headings filled (north
+# smoothed offline), and it says so on stderr.
+add_test(NAME cli.run_smooth COMMAND sh -c
+  "\"$0\" run \"$1\" 2>/dev/null | cut -d, -f1-7 > \"$2.causal\" && \"$0\" run \"$1\" --smooth 2>\"$2.err\" > \"$2\" && cut -d, -f1-7 \"$2\" | cmp -s - \"$2.causal\" && echo 'same steps and local' && awk -F, 'NR>1 && $5 != \"\" && $8 == \"\" {bad=1} NR>1 && $8 != \"\" {n++} END {if (!bad && n > 100) print \"headings filled\"}' \"$2\" && grep -q 'smoothed forward and backward' \"$2.err\" && echo 'said on stderr'"
+  ${WC} ${SAMPLE} ${CMAKE_CURRENT_BINARY_DIR}/run_smooth.csv)
+set_tests_properties(cli.run_smooth PROPERTIES LABELS cli PASS_REGULAR_EXPRESSION
+  "same steps and local\nheadings filled\nsaid on stderr")

@@ -2,9 +2,12 @@
 #include "walkcompass/global/batch.hpp"
 
 #include <algorithm>
+#include <cmath>
+#include <iterator>
 #include <numeric>
 
 #include "walkcompass/geomag/wmm2025.hpp"
+#include "walkcompass/global/smoother.hpp"
 
 namespace walkcompass {
 
@@ -19,10 +22,31 @@ GlobalDirectionSettings settings_for_site(const TraceMeta& meta, GlobalDirection
   return base;
 }
 
-std::vector<std::optional<GlobalHeading>> headings_for(const Trace& trace,
-                                                       const std::vector<StepEvent>& events,
-                                                       const GlobalDirectionSettings& settings,
-                                                       const AttitudeSettings& attitude) {
+namespace {
+
+constexpr double kDeg = 3.14159265358979323846 / 180.0;
+
+double wrap_360(double d) {
+  d = std::fmod(d, 360.0);
+  return d < 0.0 ? d + 360.0 : d;
+}
+
+// What the forward run saw at one event: its levelled walking vector and attitude.
+struct EventFrame {
+  std::size_t index = 0;
+  Vec3 walk_level = Vec3::UnitY();
+  Quat q = Quat::Identity();
+};
+
+// The causal run shared by headings_for and smoothed_headings_for: attitude filter and
+// GlobalDirection fed in time order, each event's heading queried at its time. `frames` (when
+// given) receives what each scored event saw; `sink` the north readings the source accepted.
+std::vector<std::optional<GlobalHeading>> forward_run(const Trace& trace,
+                                                      const std::vector<StepEvent>& events,
+                                                      const GlobalDirectionSettings& settings,
+                                                      const AttitudeSettings& attitude,
+                                                      std::vector<EventFrame>* frames,
+                                                      std::vector<NorthMeasurement>* sink) {
   std::vector<std::optional<GlobalHeading>> out(events.size());
   if (trace.magnetometer.empty() || events.empty()) return out;
   std::vector<std::size_t> order(events.size());
@@ -31,6 +55,7 @@ std::vector<std::optional<GlobalHeading>> headings_for(const Trace& trace,
                    [&](std::size_t a, std::size_t b) { return events[a].t < events[b].t; });
   AttitudeFilter filter(attitude);
   GlobalDirection gd(settings);
+  gd.record_measurements(sink);
   const auto samples = merged_samples(trace);
   std::size_t k = 0;  // next event in `order`
   auto handle_events_until = [&](double t) {
@@ -44,6 +69,7 @@ std::vector<std::optional<GlobalHeading>> headings_for(const Trace& trace,
           w.normalize();
           gd.update_step(e.t, w, q);
           out[order[k]] = gd.heading(e.t, w, q, e.local_sigma_deg);
+          if (frames && out[order[k]]) frames->push_back(EventFrame{order[k], w, q});
         }
       }
       ++k;
@@ -60,6 +86,45 @@ std::vector<std::optional<GlobalHeading>> headings_for(const Trace& trace,
     }
   }
   handle_events_until(1e300);
+  return out;
+}
+
+}  // namespace
+
+std::vector<std::optional<GlobalHeading>> headings_for(const Trace& trace,
+                                                       const std::vector<StepEvent>& events,
+                                                       const GlobalDirectionSettings& settings,
+                                                       const AttitudeSettings& attitude) {
+  return forward_run(trace, events, settings, attitude, nullptr, nullptr);
+}
+
+std::vector<std::optional<GlobalHeading>> smoothed_headings_for(
+    const Trace& trace, const std::vector<StepEvent>& events,
+    const GlobalDirectionSettings& settings, const AttitudeSettings& attitude) {
+  std::vector<EventFrame> frames;
+  std::vector<NorthMeasurement> readings;
+  auto out = forward_run(trace, events, settings, attitude, &frames, &readings);
+  const SmoothedNorth north(readings, NorthSmootherSettings::from(settings));
+  const double decl = settings.have_declination ? settings.declination_deg : 0.0;
+  for (const auto& f : frames) {
+    auto& h = out[f.index];
+    const auto n = north.at(events[f.index].t);
+    if (!h || !n) continue;
+    h->heading_deg = wrap_360((std::atan2(f.walk_level.x(), f.walk_level.y()) - n->first) / kDeg + decl);
+    const double sn = n->second / kDeg;
+    const double sl = events[f.index].local_sigma_deg.value_or(settings.local_sigma_deg);
+    h->sigma_deg = std::sqrt(sn * sn + sl * sl);
+    h->north_device =
+        (f.q.conjugate() * Vec3(std::sin(n->first), std::cos(n->first), 0.0)).normalized();
+    // Age of the nearest reading, before or after (the smoother uses both sides).
+    const double t = events[f.index].t;
+    const auto it = std::lower_bound(readings.begin(), readings.end(), t,
+                                     [](const NorthMeasurement& m, double v) { return m.t < v; });
+    double age = 1e300;
+    if (it != readings.end()) age = std::min(age, it->t - t);
+    if (it != readings.begin()) age = std::min(age, t - std::prev(it)->t);
+    if (age < 1e300) h->fix_age_s = age;
+  }
   return out;
 }
 

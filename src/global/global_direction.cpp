@@ -144,6 +144,11 @@ struct GlobalDirection::Impl {
   double t_step = 0.0;
   bool have_step = false;
   std::size_t fixes = 0, triplets = 0;
+  std::vector<NorthMeasurement>* sink = nullptr;  // offline recording (record_measurements)
+
+  void record(double t, double z, double variance) {
+    if (sink) sink->push_back(NorthMeasurement{t, z, variance});
+  }
 
   explicit Impl(const GlobalDirectionSettings& st)
       : s(st),
@@ -249,8 +254,13 @@ struct GlobalDirection::Impl {
       }
     }
 
+    if (s.source != NorthSource::fusion) {  // recording for the smoother: ungated readings
+      record(t, z, s.compass_sigma * s.compass_sigma);
+      return;
+    }
     if (!kf.init) {
       kalman_start(t, z, s.initial_north_sigma);
+      record(t, z, s.initial_north_sigma * s.initial_north_sigma);
       return;
     }
     kf.predict(t, qa(), qb());
@@ -264,6 +274,7 @@ struct GlobalDirection::Impl {
       factor *= 1.0 + (dd / s.dip_scale) * (dd / s.dip_scale);
     }
     kf.update(z, s.compass_sigma * s.compass_sigma * factor, s.huber_k);
+    record(t, z, s.compass_sigma * s.compass_sigma * factor);
     kf.x(1) = std::clamp(kf.x(1), -s.max_yaw_drift, s.max_yaw_drift);
     if (factor < 4.0) last_fix_t = t;
   }
@@ -297,6 +308,7 @@ struct GlobalDirection::Impl {
     if (!fix || fix->confidence < s.imt_min_confidence) return;
     ++fixes;
     const double R = s.imt_fix_sigma * s.imt_fix_sigma / fix->confidence;
+    record(t, fix->azimuth, R);
     if (!kf.init) {
       kalman_start(t, fix->azimuth, std::sqrt(R));
     } else {
@@ -329,7 +341,8 @@ struct GlobalDirection::Impl {
       const double dt = std::clamp(t - last_mag_t, 0.0, 1.0);
       comp_alpha = wrap_pi(comp_alpha + std::min(dt / s.complementary_tau, 1.0) * wrap_pi(raw - comp_alpha));
     }
-    if (s.source == NorthSource::fusion) {
+    if (s.source == NorthSource::fusion ||
+        (sink && (s.source == NorthSource::compass || s.source == NorthSource::complementary))) {
       if (window.full()) window.pop_front();
       window.push_back(MagSample{t, level});
       while (!window.empty() && window.front().t < t - s.fusion_window) window.pop_front();
@@ -390,6 +403,10 @@ GlobalDirection::GlobalDirection(const GlobalDirectionSettings& settings)
 
 void GlobalDirection::update_magnetometer(double t, const Vec3& field_ut, const Quat& device_to_level) {
   impl_->magnetometer(t, field_ut, device_to_level);
+}
+
+void GlobalDirection::record_measurements(std::vector<NorthMeasurement>* sink) {
+  impl_->sink = sink;
 }
 
 void GlobalDirection::update_step(double t, const Vec3& walk_level, const Quat& /*device_to_level*/) {

@@ -17,6 +17,7 @@
 #include "parallel.hpp"
 #include "walkcompass/estimator.hpp"
 #include "walkcompass/eval/evaluate.hpp"
+#include "walkcompass/global/batch.hpp"
 #include "walkcompass/io/input_error.hpp"
 #include "walkcompass/io/recording.hpp"
 #include "walkcompass/io/trace_io.hpp"
@@ -111,7 +112,9 @@ TraceOutcome evaluate_one(const EvalInput& in, const EvalOptions& o,
     EstimatorOptions eo = o.est;
     if (o.placement_from_meta) eo.placement = "meta";
     const EstimatorSettings settings = make_settings(eo, trace.meta);
-    const std::vector<StepEvent> events = run_estimator(trace, settings);
+    std::vector<StepEvent> events = run_estimator(trace, settings);
+    if (eo.smooth)
+      attach_headings(events, smoothed_headings_for(trace, events, settings.global, settings.attitude));
     r.result = eval::evaluate_trace(trace, events, eval_settings);
     r.kind = TraceOutcome::Kind::scored;
   } catch (const InputError& e) {
@@ -214,7 +217,8 @@ void run_eval(const EvalOptions& o) {
   eval::print_local_table(out, report.groups, report.settings);
   out << "\n## Step detection\n\n";
   eval::print_step_table(out, report.groups, report.settings);
-  out << "\n## Global heading (north source: " << o.est.north << ")\n\n";
+  out << "\n## Global heading (north source: " << o.est.north
+      << (o.est.smooth ? ", smoothed forward and backward (offline)" : "") << ")\n\n";
   eval::print_heading_table(out, eval::aggregate_heading(report.traces));
   out << "\n## Placement\n\n";
   if (o.placement_from_meta) {

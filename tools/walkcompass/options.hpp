@@ -17,6 +17,8 @@ struct EstimatorOptions {
   std::string anchor = "auto";
   double palm_axis_prior = 0.0;
   std::string north = "complementary";
+  /// Offline: north smoothed forward and backward over the whole recording (reads it whole).
+  bool smooth = false;
   std::optional<double> lat_deg, lon_deg, alt_km;
   std::string date;  ///< decimal year or YYYY-MM-DD; empty: meta.json's
 };

@@ -1,8 +1,10 @@
 #include "run_trace.hpp"
 
 #include <algorithm>
+#include <vector>
 
 #include "walkcompass/estimator.hpp"
+#include "walkcompass/global/batch.hpp"
 #include "walkcompass/io/recording.hpp"
 #include "walkcompass/io/trace_io.hpp"
 
@@ -12,8 +14,10 @@ RunSummary run_trace(const std::string& path, const EstimatorOptions& options,
                      const std::function<std::ostream&()>& open_output, std::ostream* log,
                      bool strict, io::InputSummary* input) {
   // A native trace directory is streamed (memory independent of its length); other formats
-  // are read whole by their reader, converted, then run the same way.
-  const bool native = io::detect_format(path) == io::RecordingFormat::walkcompass;
+  // are read whole by their reader, converted, then run the same way. --smooth needs the whole
+  // recording (north is smoothed backward too): read whole, events collected, then written.
+  const bool native =
+      !options.smooth && io::detect_format(path) == io::RecordingFormat::walkcompass;
   io::ReadReport report;
   io::InputSummary local_summary;
   io::ReadOptions ropts;
@@ -26,7 +30,9 @@ RunSummary run_trace(const std::string& path, const EstimatorOptions& options,
   } else {
     ropts.report = &report;
     trace = io::read_recording(path, ropts);
-    if (log) {
+    if (log && report.format == io::RecordingFormat::walkcompass) {
+      *log << "walkcompass: " << path << ": walkcompass trace (read whole for --smooth)\n";
+    } else if (log) {
       *log << "walkcompass: " << path << ": " << io::to_string(report.format) << " recording\n";
       for (const auto& note : report.notes) *log << "walkcompass:   converted: " << note << '\n';
       for (const auto& ig : report.ignored) *log << "walkcompass:   not used: " << ig << '\n';
@@ -38,9 +44,13 @@ RunSummary run_trace(const std::string& path, const EstimatorOptions& options,
   std::ostream& out = open_output();
   io::write_step_header(out);
   StepEvent e;
+  std::vector<StepEvent> kept;  // --smooth: written at the end
   auto drain = [&] {
     while (est.poll(e)) {
-      io::write_step_row(out, e);
+      if (options.smooth)
+        kept.push_back(e);
+      else
+        io::write_step_row(out, e);
       ++sum.steps;
       if (e.local) ++sum.with_estimate;
       ++sum.placements[e.placement];
@@ -73,6 +83,13 @@ RunSummary run_trace(const std::string& path, const EstimatorOptions& options,
   }
   est.finish();
   drain();
+  if (options.smooth) {
+    attach_headings(kept, smoothed_headings_for(trace, kept, settings.global, settings.attitude));
+    for (const auto& k : kept) io::write_step_row(out, k);
+    if (log)
+      *log << "walkcompass: " << path << ": north smoothed forward and backward (--smooth, "
+           << to_string(settings.global.source) << " readings): offline headings\n";
+  }
   sum.rejected = est.rejected_samples();
   sum.gap_resets = est.gap_resets();
   sum.duration_s = any ? t_last - t_first : 0.0;

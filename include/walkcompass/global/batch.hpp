@@ -25,6 +25,15 @@ namespace walkcompass {
     const Trace& trace, const std::vector<StepEvent>& events,
     const GlobalDirectionSettings& settings, const AttitudeSettings& attitude = {});
 
+/// The same with north smoothed over the whole recording (global/smoother.hpp): the forward run
+/// of headings_for records every north reading the source accepts, a Rauch-Tung-Striebel pass
+/// smooths them, and each event's heading takes north at its time from the smoothed track;
+/// sigma from the smoothed covariance and the event's local sigma. compass_heading_deg stays
+/// the causal raw compass. Not causal: offline only (`walkcompass run --smooth`).
+[[nodiscard]] std::vector<std::optional<GlobalHeading>> smoothed_headings_for(
+    const Trace& trace, const std::vector<StepEvent>& events,
+    const GlobalDirectionSettings& settings, const AttitudeSettings& attitude = {});
+
 /// Writes the headings into the events' heading_deg, heading_sigma_deg, compass_heading_deg,
 /// north_device, north_source and magnetic_fix_age_s.
 void attach_headings(std::vector<StepEvent>& events,

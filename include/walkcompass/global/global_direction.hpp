@@ -14,6 +14,7 @@
 #include <memory>
 #include <optional>
 #include <string_view>
+#include <vector>
 
 #include "walkcompass/step_event.hpp"
 #include "walkcompass/types.hpp"
@@ -81,6 +82,15 @@ struct GlobalDirectionSettings {
   double fix_max_age = 2.0;         ///< s, a magnetic update at most this old counts as a fix
 };
 
+/// One reading of north that a source accepted (offline smoothing, global/smoother.hpp): the
+/// azimuth of magnetic north in the levelled frame (rad) and the variance it was weighted with
+/// (rad^2, before the Huber down-weighting).
+struct NorthMeasurement {
+  double t = 0.0;            ///< s
+  double azimuth_rad = 0.0;  ///< rad, atan2(x, y) of north in the levelled frame
+  double variance_rad2 = 0.0;
+};
+
 /// What the estimator attaches to a step event.
 struct GlobalHeading {
   double heading_deg = 0.0;        ///< walking heading, degrees clockwise from (true) north
@@ -113,6 +123,12 @@ class GlobalDirection {
       std::optional<double> local_sigma_deg = std::nullopt) const;
   void reset();
   [[nodiscard]] const GlobalDirectionSettings& settings() const noexcept;
+
+  /// Offline only: every north reading the source accepts from now on is appended to `sink`
+  /// (nullptr stops). fusion: its gated, weighted compass readings; imt: its fixes; compass and
+  /// complementary: the same 1 s compass readings every fusion_interval s, ungated, variance
+  /// compass_sigma^2. Allocates (the sink grows): not for a phone's streaming loop.
+  void record_measurements(std::vector<NorthMeasurement>* sink);
 
   /// Diagnostics: north azimuth (rad, levelled frame) of the selected source; the current
   /// reference magnitude (µT) and dip (deg) of the fusion gates; IMT fixes so far.

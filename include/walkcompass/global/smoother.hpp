@@ -1,0 +1,43 @@
+// walkcompass — offline forward-backward smoothing of north (issue 3, "beyond the paper"): a
+// Rauch-Tung-Striebel smoother on the same model as the fusion's Kalman filter (north azimuth
+// alpha in the levelled frame and its drift rate b, alpha' = b), run over every north reading a
+// source accepted (GlobalDirection::record_measurements). Each heading then uses the readings
+// before AND after it: what a recording allows and a phone, live, does not (`run --smooth`).
+#pragma once
+
+#include <optional>
+#include <utility>
+#include <vector>
+
+#include "walkcompass/global/global_direction.hpp"
+
+namespace walkcompass {
+
+/// Model of the smoother: the fusion's own tunables (GlobalDirectionSettings), each with its unit.
+struct NorthSmootherSettings {
+  double north_noise = 1e-3;         ///< rad/sqrt(s), random walk of north in the frame
+  double yaw_bias_noise = 1e-4;      ///< rad/s/sqrt(s), random walk of the frame's yaw drift
+  double initial_bias_sigma = 0.01;  ///< rad/s, 1-sigma of the drift before the first reading
+  double huber_k = 1.5;  ///< normalised innovation beyond which a reading is down-weighted
+  [[nodiscard]] static NorthSmootherSettings from(const GlobalDirectionSettings& g);
+};
+
+/// Smoothed north over a recording: immutable once built.
+class SmoothedNorth {
+ public:
+  /// `readings` in non-decreasing time (as recorded). Huber weights come from the forward pass.
+  SmoothedNorth(const std::vector<NorthMeasurement>& readings, const NorthSmootherSettings& s = {});
+  /// Azimuth of north in the levelled frame (rad, wrapped to (-pi, pi]) and its 1-sigma (rad) at
+  /// time t (s), carried from the nearest earlier smoothed state by its drift (before the first
+  /// reading: back from the first). Empty when there were no readings.
+  [[nodiscard]] std::optional<std::pair<double, double>> at(double t) const;
+  [[nodiscard]] std::size_t size() const noexcept { return t_.size(); }
+
+ private:
+  NorthSmootherSettings s_;
+  std::vector<double> t_;
+  std::vector<double> alpha_, bias_;       // smoothed state (alpha unwrapped)
+  std::vector<double> p_aa_, p_ab_, p_bb_; // smoothed covariance
+};
+
+}  // namespace walkcompass
