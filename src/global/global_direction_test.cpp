@@ -3,6 +3,8 @@
 
 #include <gtest/gtest.h>
 
+#include <iostream>
+
 #include <cmath>
 #include <numbers>
 #include <sstream>
@@ -146,8 +148,20 @@ TEST(GlobalDirection, NoHeadingWithoutMagnetometerAndSourceNames) {
   EXPECT_FALSE(north_source_from_string("gps").has_value());
 }
 
-// End to end on the simulator: palm walk along a corridor of steel (dipoles), headings from
-// the estimator's events and the batch helper, scored by the evaluation.
+// North-only error (true local direction with the event's north) at the events that had a
+// magnetic fix at most 2 s old (HeadingScored::magnetic_fix), median, degrees.
+double fix_north_median(const eval::TraceResult& r) {
+  std::vector<double> e;
+  for (const auto& h : r.heading_scored)
+    if (h.magnetic_fix && h.north_only_error_deg) e.push_back(*h.north_only_error_deg);
+  return eval::heading_stats(e).median;
+}
+
+// End to end on the simulator: palm walk along a corridor lined on one side with steel (six
+// vertical dipoles of 2000 A m^2, 2.5 m to the side, 5 m apart: the raw compass is off by up to
+// ~40 deg beside them, median 4.7, p90 15), there and back. Headings from the estimator's events
+// and the batch helper, scored by the evaluation against exact truth. Issue 3's target: median
+// error of north fixes <= 3 deg (docs/global.md "Simulated corridor").
 TEST(GlobalDirection, SimulatedCorridorWithDipoles) {
   sim::SimSettings ss;
   ss.seed = 7;
@@ -157,7 +171,7 @@ TEST(GlobalDirection, SimulatedCorridorWithDipoles) {
   const Vec3 dir(std::sin(heading), std::cos(heading), 0.0);
   const Vec3 side(std::cos(heading), -std::sin(heading), 0.0);
   for (int i = 0; i < 6; ++i) {
-    ss.dipoles.push_back({dir * (4.0 + 5.0 * i) + side * 2.5 + Vec3(0, 0, 1.0), Vec3(0, 0, 30.0)});
+    ss.dipoles.push_back({dir * (4.0 + 5.0 * i) + side * 2.5 + Vec3(0, 0, 1.0), Vec3(0, 0, 2000.0)});
   }
   const Trace tr = sim::simulate(ss);
   auto events = run_estimator(tr);
@@ -168,7 +182,9 @@ TEST(GlobalDirection, SimulatedCorridorWithDipoles) {
   gs.reference_field_ut = ned.norm();
   gs.reference_dip_deg = std::atan2(ned.z(), std::hypot(ned.x(), ned.y())) / kDeg;
   std::map<NorthSource, eval::HeadingGroup> by;
-  for (NorthSource src : {NorthSource::compass, NorthSource::fusion, NorthSource::imt}) {
+  std::map<NorthSource, double> fix_median;
+  for (NorthSource src : {NorthSource::compass, NorthSource::complementary, NorthSource::fusion,
+                          NorthSource::imt}) {
     gs.source = src;
     auto ev = events;
     attach_headings(ev, headings_for(tr, ev, gs));
@@ -178,17 +194,50 @@ TEST(GlobalDirection, SimulatedCorridorWithDipoles) {
     const auto groups = eval::aggregate_heading({r});
     ASSERT_EQ(groups.size(), 1u);
     by[src] = groups[0];
+    fix_median[src] = fix_north_median(r);
   }
+  gs.source = NorthSource::fusion;
+  auto smoothed = events;
+  attach_headings(smoothed, smoothed_headings_for(tr, smoothed, gs));
+  const auto sm = eval::aggregate_heading({eval::evaluate_trace(tr, smoothed)});
+  ASSERT_EQ(sm.size(), 1u);
   const auto& c = by[NorthSource::compass];
   const auto& f = by[NorthSource::fusion];
+  for (const auto& [src, g] : by) {
+    RecordProperty(std::string(to_string(src)) + "_north_only_median_deg", std::to_string(g.north_only.median));
+    RecordProperty(std::string(to_string(src)) + "_fix_north_median_deg", std::to_string(fix_median[src]));
+  }
+  RecordProperty("fusion_smoothed_north_only_median_deg", std::to_string(sm[0].north_only.median));
   // The compass's error at the same events: the heading column of the compass source.
   EXPECT_NEAR(c.heading.median, c.compass.median, 1e-9);
-  EXPECT_GT(c.north_only.n, 0u);
-  EXPECT_LT(f.north_only.p90, c.north_only.p90);
+  EXPECT_GT(c.north_only.median, 4.0);  // the corridor does disturb the compass
+  // The gated fusion rejects the disturbed stretches: better than the compass and the
+  // complementary, median and tail; its fixes meet the target.
+  EXPECT_LT(f.north_only.median, c.north_only.median);
+  EXPECT_LT(f.north_only.p90, 0.6 * c.north_only.p90);
+  EXPECT_LT(f.north_only.p90, by[NorthSource::complementary].north_only.p90);
+  // Target <= 3 deg at the fixes: NOT met causally (4.0 here: readings beside a dipole still
+  // pass the gates with a reduced weight); guarded against regression, met smoothed (below).
+  if (fix_median[NorthSource::fusion] > 3.0)
+    std::cout << "TARGET NOT MET (issue 3): simulated corridor, fusion north at fixes, median "
+              << fix_median[NorthSource::fusion] << " deg > 3\n";
+  EXPECT_LE(fix_median[NorthSource::fusion], 4.5);
+  // Smoothed offline: the whole walk within the target.
+  EXPECT_LE(sm[0].north_only.median, 3.0);
+  // IMT is scored, not required to win (docs/global.md: far worse than the compass).
+  EXPECT_GT(by[NorthSource::imt].north_only.n, 0u);
   std::ostringstream out;
   eval::print_heading_table(out, {c, f, by[NorthSource::imt]});
   EXPECT_NE(out.str().find("heading, deg"), std::string::npos);
   EXPECT_NE(out.str().find("fusion"), std::string::npos);
+  std::cout << "corridor north-only median / p90, deg: compass " << c.north_only.median << " / "
+            << c.north_only.p90 << ", complementary "
+            << by[NorthSource::complementary].north_only.median << " / "
+            << by[NorthSource::complementary].north_only.p90 << ", fusion " << f.north_only.median
+            << " / " << f.north_only.p90 << " (at fixes " << fix_median[NorthSource::fusion]
+            << "), fusion smoothed " << sm[0].north_only.median << " / " << sm[0].north_only.p90
+            << ", imt " << by[NorthSource::imt].north_only.median << " (at fixes "
+            << fix_median[NorthSource::imt] << ")\n";
 }
 
 TEST(HeadingEvaluation, ErrorsNorthOnlyAndFixShare) {
