@@ -8,11 +8,29 @@ namespace {
 
 constexpr double kGravity = 9.80665;  // m/s^2
 
-// Rotation by the rotation vector `theta` (rad), as a unit quaternion.
+// Rotation by the rotation vector `theta` (rad), as a unit quaternion: (cos h, sin(h)/h theta/2)
+// with h = |theta|/2. Per sample the rotation is small (|h| < 0.1 rad up to 20 rad/s at 100 Hz):
+// there cos h and sin(h)/h are their Taylor series up to h^8, whose truncation error (< 3e-17)
+// is below the rounding of a double, so the quaternion agrees with the sincos form to ~1e-16
+// without a square root, a division or sincos (docs/performance.md). Larger rotations take the
+// exact form.
 Quat exp_rotation(const Vec3& theta) {
-  const double angle = theta.norm();
-  if (angle < 1e-12) return Quat(1.0, 0.5 * theta.x(), 0.5 * theta.y(), 0.5 * theta.z()).normalized();
+  const double h2 = 0.25 * theta.squaredNorm();
+  if (h2 < 0.01) {
+    const double c = 1.0 + h2 * (-1.0 / 2 + h2 * (1.0 / 24 + h2 * (-1.0 / 720 + h2 * (1.0 / 40320))));
+    const double sinc =
+        1.0 + h2 * (-1.0 / 6 + h2 * (1.0 / 120 + h2 * (-1.0 / 5040 + h2 * (1.0 / 362880))));
+    const double k = 0.5 * sinc;
+    return Quat(c, k * theta.x(), k * theta.y(), k * theta.z());
+  }
+  const double angle = std::sqrt(4.0 * h2);
   return Quat(Eigen::AngleAxisd(angle, theta / angle));
+}
+
+// Unit "up" (levelled +z) in the device frame: q^-1 (0, 0, 1), the third row of R(q).
+Vec3 up_of(const Quat& q) {
+  return Vec3(2.0 * (q.x() * q.z() - q.w() * q.y()), 2.0 * (q.y() * q.z() + q.w() * q.x()),
+              1.0 - 2.0 * (q.x() * q.x() + q.y() * q.y()));
 }
 
 }  // namespace
@@ -27,7 +45,7 @@ void AttitudeFilter::reset() {
   initialised_ = false;
 }
 
-Vec3 AttitudeFilter::up_in_device() const { return q_.conjugate() * Vec3::UnitZ(); }
+Vec3 AttitudeFilter::up_in_device() const { return up_of(q_); }
 
 void AttitudeFilter::update_gyroscope(double t, const Vec3& rate) {
   if (have_gyro_) {
