@@ -36,6 +36,8 @@ add_library(walkcompass::walkcompass ALIAS walkcompass)
 target_include_directories(walkcompass PUBLIC
   $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>
   $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
+# Internal headers shared across modules (src/util/), never installed.
+target_include_directories(walkcompass PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/src)
 target_link_libraries(walkcompass PUBLIC Eigen3::Eigen)
 target_compile_features(walkcompass PUBLIC cxx_std_20)
 target_compile_options(walkcompass PRIVATE ${WALKCOMPASS_WARNINGS})

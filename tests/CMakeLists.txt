@@ -6,6 +6,8 @@ file(GLOB_RECURSE WALKCOMPASS_UNIT_TESTS CONFIGURE_DEPENDS ${PROJECT_SOURCE_DIR}
 add_executable(walkcompass_unit_tests ${WALKCOMPASS_UNIT_TESTS})
 target_link_libraries(walkcompass_unit_tests PRIVATE walkcompass GTest::gtest_main)
 target_compile_options(walkcompass_unit_tests PRIVATE ${WALKCOMPASS_WARNINGS})
+# Internal headers (src/util/) for the tests of what they declare.
+target_include_directories(walkcompass_unit_tests PRIVATE ${PROJECT_SOURCE_DIR}/src)
 target_compile_definitions(walkcompass_unit_tests PRIVATE
   WALKCOMPASS_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 gtest_discover_tests(walkcompass_unit_tests PROPERTIES LABELS unit DISCOVERY_TIMEOUT 60)

@@ -33,6 +33,14 @@ Vec3 up_of(const Quat& q) {
               1.0 - 2.0 * (q.x() * q.x() + q.y() * q.y()));
 }
 
+// Product of two unit quaternions brought back to unit length. It is unit up to rounding (~1e-16),
+// so one Newton step of 1/sqrt (q (3 - |q|^2) / 2) restores it to the same precision as a
+// division by the norm, without the square root and the division.
+Quat renormalised(const Quat& q) {
+  const double k = 1.5 - 0.5 * q.squaredNorm();
+  return Quat(k * q.w(), k * q.x(), k * q.y(), k * q.z());
+}
+
 }  // namespace
 
 AttitudeFilter::AttitudeFilter(const AttitudeSettings& settings) : s_(settings) {}
@@ -53,7 +61,7 @@ void AttitudeFilter::update_gyroscope(double t, const Vec3& rate) {
     if (dt > 0.0 && dt <= s_.max_dt && initialised_) {
       // Trapezoidal rate over the interval; body-frame rates: q <- q * exp(w dt).
       const Vec3 w = 0.5 * (rate + last_rate_) - bias_;
-      q_ = (q_ * exp_rotation(w * dt)).normalized();
+      q_ = renormalised(q_ * exp_rotation(w * dt));
     }
   }
   last_rate_ = rate;
@@ -85,7 +93,7 @@ void AttitudeFilter::update_accelerometer(double t, const Vec3& specific_force) 
   const double weight = 1.0 / (1.0 + deviation * deviation);
   double gain = (t - first_t_ < s_.initial_time) ? s_.initial_gain : s_.gain;
   if (!have_gyro_) gain = std::max(gain, s_.accel_only_gain);  // nothing else to follow
-  q_ = (q_ * exp_rotation(gain * weight * dt * error)).normalized();
+  q_ = renormalised(q_ * exp_rotation(gain * weight * dt * error));
   if (have_gyro_) {
     bias_ -= s_.integral_gain * weight * dt * error;
     for (int i = 0; i < 3; ++i) bias_[i] = std::clamp(bias_[i], -s_.max_bias, s_.max_bias);

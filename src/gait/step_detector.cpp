@@ -4,6 +4,7 @@
 #include <array>
 #include <cmath>
 #include <numbers>
+#include "util/fast_math.hpp"
 
 namespace walkcompass {
 
@@ -11,13 +12,18 @@ StepDetector::StepDetector(const StepDetectorSettings& settings) : s_(settings) 
 
 void StepDetector::reset() { *this = StepDetector(s_); }
 
-double StepDetector::group_delay() const {
+double StepDetector::group_delay() {
   // Two cascaded one-pole low-passes at fc: phase delay 2*atan(f/fc)/(2*pi*f) at the step
   // frequency f (or 1.8 steps/s before the cadence is known).
   // The discrete stages (y += alpha * (x - y), current sample included) lag about half a sample
   // less each than their continuous counterparts.
-  const double f = period_ > 0.0 ? 1.0 / period_ : 1.8;
-  return 2.0 * std::atan(f / s_.lowpass_hz) / (2.0 * std::numbers::pi * f) - last_dt_;
+  // Cached: the period changes once per step, this is asked once per sample.
+  if (period_ != delay_period_) {
+    const double f = period_ > 0.0 ? 1.0 / period_ : 1.8;
+    delay_continuous_ = 2.0 * std::atan(f / s_.lowpass_hz) / (2.0 * std::numbers::pi * f);
+    delay_period_ = period_;
+  }
+  return delay_continuous_ - last_dt_;
 }
 
 void StepDetector::accept(const HeelStrike& h) {
@@ -59,7 +65,7 @@ std::optional<HeelStrike> StepDetector::update(double t, double value) {
   last_t_ = t;
   if (dt > 0.0 && dt < 0.1) last_dt_ = dt;
   if (dt > 0.0) {
-    const double alpha = 1.0 - std::exp(-2.0 * std::numbers::pi * s_.lowpass_hz * dt);
+    const double alpha = detail::one_minus_exp_neg(2.0 * std::numbers::pi * s_.lowpass_hz * dt);
     y1_ += alpha * (value - y1_);
     y2_ += alpha * (y1_ - y2_);
   }

@@ -11,6 +11,7 @@
 #include <vector>
 
 #include "walkcompass/global/imt.hpp"
+#include "util/fast_math.hpp"
 
 namespace walkcompass {
 namespace {
@@ -285,7 +286,7 @@ struct GlobalDirection::Impl {
       lp = level;
       have_lp = true;
     } else {
-      const double a = 1.0 - std::exp(-2.0 * kPi * s.imt_lowpass_hz * dt);
+      const double a = detail::one_minus_exp_neg(2.0 * kPi * s.imt_lowpass_hz * dt);
       lp += a * (level - lp);
     }
     if (!have_step || t - last_triplet_t < s.imt_spacing) return;

@@ -2,6 +2,7 @@
 
 #include <Eigen/Eigenvalues>
 #include <cmath>
+#include "util/fast_math.hpp"
 
 namespace walkcompass {
 namespace {
@@ -131,7 +132,7 @@ std::optional<StepDirection> paper_step_direction(const StepWindow& w,
       y = x;
     } else {
       const double dt = smp[i].t - smp[i - 1].t;
-      const double a = 1.0 - std::exp(-2.0 * 3.14159265358979 * s.segment_lowpass_hz * dt);
+      const double a = detail::one_minus_exp_neg(2.0 * 3.14159265358979 * s.segment_lowpass_hz * dt);
       y += a * (x - y);
     }
     fwd[i] = y;

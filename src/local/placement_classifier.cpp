@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include "util/fast_math.hpp"
 
 namespace walkcompass {
 namespace {
@@ -16,7 +17,7 @@ void PlacementClassifier::update_accelerometer(double t, const Vec3& specific_fo
                                                const Vec3& up) {
   const double dt = last_accel_t_ < 0.0 ? 0.0 : std::clamp(t - last_accel_t_, 0.0, 0.2);
   last_accel_t_ = t;
-  const double a = 1.0 - std::exp(-dt / s_.window);
+  const double a = detail::one_minus_exp_neg(dt / s_.window);
   const double dev = specific_force.norm() - kGravity;
   if (f_.weight == 0.0) {
     f_.up = up;
@@ -31,7 +32,7 @@ void PlacementClassifier::update_accelerometer(double t, const Vec3& specific_fo
 void PlacementClassifier::update_gyroscope(double t, const Vec3& rate) {
   const double dt = last_gyro_t_ < 0.0 ? 0.0 : std::clamp(t - last_gyro_t_, 0.0, 0.2);
   last_gyro_t_ = t;
-  const double a = 1.0 - std::exp(-dt / s_.window);
+  const double a = detail::one_minus_exp_neg(dt / s_.window);
   if (!have_gyro_) gyro_ms_ = rate.squaredNorm();
   have_gyro_ = true;
   gyro_ms_ += a * (rate.squaredNorm() - gyro_ms_);

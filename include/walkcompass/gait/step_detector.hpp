@@ -31,7 +31,7 @@ class StepDetector {
 
  private:
   void accept(const HeelStrike& h);
-  double group_delay() const;
+  double group_delay();
 
   StepDetectorSettings s_;
   bool started_ = false;
@@ -49,6 +49,8 @@ class StepDetector {
   double intervals_[5] = {0, 0, 0, 0, 0};
   int n_intervals_ = 0;
   double period_ = 0.0;
+  double delay_period_ = -1.0;     // period_ for which delay_continuous_ was computed
+  double delay_continuous_ = 0.0;  // s, the two low-passes' phase delay at that period
 };
 
 }  // namespace walkcompass
