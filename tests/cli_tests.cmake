@@ -100,3 +100,76 @@ add_test(NAME cli.eval_jobs_identical COMMAND sh -c
   ${WC} ${SAMPLE} ${CMAKE_CURRENT_BINARY_DIR}/sim_trace)
 set_tests_properties(cli.eval_jobs_identical PROPERTIES LABELS cli FIXTURES_REQUIRED sim_trace
   PASS_REGULAR_EXPRESSION "identical")
+
+# ---- bad input (docs/bad-input.md): one test per row of its matrix --------------------------
+# The cases are written by tests/cli/make_bad_inputs.sh from the committed sample (see there for
+# what each folder holds and at which lines).
+set(BAD ${CMAKE_CURRENT_BINARY_DIR}/bad_inputs)
+add_test(NAME cli.bad_inputs_setup COMMAND sh ${CMAKE_CURRENT_SOURCE_DIR}/cli/make_bad_inputs.sh
+  ${SAMPLE} ${BAD} ${FORMATS}/ms-ilc/5dda333c9191710006b5732a.txt)
+set_tests_properties(cli.bad_inputs_setup PROPERTIES LABELS cli FIXTURES_SETUP bad_inputs)
+# "CASE|ARGS|REGEX": the command's stderr (stdout thrown away) and then its exit status.
+set(WC_BAD_CASES
+  "rows_counted|run ${BAD}/rows -o ${BAD}/rows.csv|accelerometer: read 3000, used 2992, rejected 8.*2 x non-finite value, lines 5, 9: non-finite value 'NaN' in column 'y'.*3 x wrong field count, lines 12, 20, 25: expected 4 fields \\(t,x,y,z\\), found 5 \\(decimal commas\\? numbers need a decimal point\\).*1 x duplicated timestamp, line 30: .*\\(the first is kept\\).*1 x time goes backwards, line 40: .*1 x truncated last line, line 3001: .*\\(last line, no line end: truncated\\?\\).*exit=0"
+  "rows_strict|run ${BAD}/rows --strict -o ${BAD}/rows_strict.csv|error: [^\n]*rows/accelerometer.csv:5: non-finite value 'NaN' in column 'y'.*exit=2"
+  "empty|run ${BAD}/empty|error: [^\n]*empty/accelerometer.csv: empty file.*exit=2"
+  "header_only|run ${BAD}/header_only|accelerometer.csv: no data rows \\(header only\\).*exit=2"
+  "bom_crlf|run ${BAD}/bom_crlf -o ${BAD}/bom.csv|accelerometer: read 1999, used 1999, rejected 0.*exit=0"
+  "gap_reset|run ${BAD}/gap -o ${BAD}/gap.csv|accelerometer gap of 3.006[0-9]* s before t = 53.00[0-9]* s: estimator state reset.*warning: accelerometer: 1 gap longer than 1 s.*1 reset\\(s\\) by a sensor gap.*exit=0"
+  "rate_change|run ${BAD}/rate -o ${BAD}/rate.csv|warning: accelerometer: sampling rate changes 1 time [^\n]*: 198.6 Hz -> 104.2 Hz after t = 59.9[0-9]* s.*[1-9][0-9]* heel strikes.*exit=0"
+  "clock_jump|run ${BAD}/clock_jump -o ${BAD}/clock_jump.csv|accelerometer: read 23683, used 23484, rejected 199.*199 x time goes backwards, lines 11918, .*warning: accelerometer: clock jumps back by 29.99[0-9]* s at [^\n]*clock_jump/accelerometer.csv:11918 .*exit=0"
+  "saturation|run ${SAMPLE} -o ${BAD}/sample.csv|warning: accelerometer y saturated: 45 samples at 19.5531 m/s\\^2 in 26 runs \\(longest 3\\): the sensor clips there.*exit=0"
+  "still|run ${BAD}/still -o ${BAD}/still.csv|0 heel strikes.*no steps found.*exit=0"
+  "no_gyro|run ${BAD}/no_gyro -o ${BAD}/no_gyro.csv|has no gyroscope: degraded mode.*[1-9][0-9]* heel strikes, [1-9][0-9]* with a walking direction.*exit=0"
+  "no_mag|run ${BAD}/no_mag -o ${BAD}/no_mag.csv|has no magnetometer: local walking direction only.*[1-9][0-9]* heel strikes, [1-9][0-9]* with a walking direction.*exit=0"
+  "raw_rows|run ${BAD}/raw/ilc.txt -o ${BAD}/raw.csv|ms-ilc recording.*accelerometer: read 49, used 47, rejected 2.*1 x non-finite value, line 29: non-finite value 'NaN' in column 4 \\(y\\).*1 x malformed number, line 43: malformed number '1.2.3' in column 3 \\(x\\).*exit=0"
+  "raw_strict|run ${BAD}/raw/ilc.txt --strict|error: [^\n]*raw/ilc.txt:29: non-finite value 'NaN' in column 4 \\(y\\).*exit=2"
+  "info_counts|info ${BAD}/rows|rows: accelerometer: read 3000, used 2992, rejected 8.*exit=0"
+  "info_strict|info --strict ${BAD}/rows|rows/accelerometer.csv:5: non-finite.*exit=2"
+  "eval_counts|eval ${BAD}/rows ${SAMPLE}|walkcompass eval: [^\n]*rows: accelerometer: read 3000, used 2992, rejected 8.*input, all recordings: accelerometer: read 26683, used 26675, rejected 8.*2 evaluated, 0 failed.*exit=0"
+  "eval_strict|eval --strict ${BAD}/rows ${SAMPLE}|cannot read trace: [^\n]*rows/accelerometer.csv:5: non-finite.*1 evaluated, 1 failed.*exit=1")
+foreach(case IN LISTS WC_BAD_CASES)
+  string(REPLACE "|" ";" parts "${case}")
+  list(GET parts 0 name)
+  list(GET parts 1 args)
+  list(GET parts 2 regex)
+  add_test(NAME cli.bad_${name} COMMAND sh -c "\"$0\" ${args} 2>&1 >/dev/null; echo \"exit=$?\"" ${WC})
+  set_tests_properties(cli.bad_${name} PROPERTIES LABELS cli FIXTURES_REQUIRED bad_inputs
+    PASS_REGULAR_EXPRESSION "${regex}")
+endforeach()
+# What the output CSV (stdout) holds in these cases (tests/cli/check_steps.sh): "CASE|TRACE|CHECK|REGEX".
+set(WC_BAD_OUTPUT
+  "still_header_only|${BAD}/still|header_only|^1 line\\(s\\)\ncheck header_only passed"
+  "no_gyro_flag_2|${BAD}/no_gyro|flag2|steps flagged 2\ncheck flag2 passed"
+  "no_mag_no_heading|${BAD}/no_mag|no_heading|, 0 with a heading\ncheck no_heading passed"
+  "gap_flag_4|${BAD}/gap|flag4|^1 step\\(s\\) flagged 4, the last at t = 53\\.[0-9]+\ncheck flag4 passed")
+foreach(case IN LISTS WC_BAD_OUTPUT)
+  string(REPLACE "|" ";" parts "${case}")
+  list(GET parts 0 name)
+  list(GET parts 1 trace)
+  list(GET parts 2 check)
+  list(GET parts 3 regex)
+  add_test(NAME cli.bad_${name} COMMAND sh ${CMAKE_CURRENT_SOURCE_DIR}/cli/check_steps.sh ${WC} ${trace} ${check})
+  set_tests_properties(cli.bad_${name} PROPERTIES LABELS cli FIXTURES_REQUIRED bad_inputs
+    PASS_REGULAR_EXPRESSION "${regex}")
+endforeach()
+# eval --drop-sensor: the table says what was dropped, and dropping the gyroscope changes it.
+add_test(NAME cli.eval_drop_gyroscope COMMAND sh -c
+  "a=$(\"$0\" eval \"$1\" 2>/dev/null) && b=$(\"$0\" eval \"$1\" --drop-sensor gyroscope 2>/dev/null) && echo \"$b\" | head -1 && [ \"$a\" != \"$b\" ] && echo differs" ${WC} ${SAMPLE})
+set_tests_properties(cli.eval_drop_gyroscope PROPERTIES LABELS cli
+  PASS_REGULAR_EXPRESSION "gyroscope dropped\\).*differs")
+
+# ---- eval through the raw-format readers: the same table as through the native trace ----------
+set(EVAL_RVN ${CMAKE_CURRENT_SOURCE_DIR}/cli/eval_raw_vs_native.sh)
+add_test(NAME cli.eval_raw_equals_native_fixture COMMAND sh ${EVAL_RVN} ${WC}
+  ${FORMATS}/ms-ilc/5dda333c9191710006b5732a.txt ${CMAKE_CURRENT_BINARY_DIR}/rvn_fixture)
+set_tests_properties(cli.eval_raw_equals_native_fixture PROPERTIES LABELS cli
+  PASS_REGULAR_EXPRESSION "same table")
+# The whole MS ILC recording of the corpus (../shared/data/formats), with the corpus trace's
+# meta.json beside it: 26 heel strikes, 17 scored headings. Skipped without the shared data.
+set(SHARED ${PROJECT_SOURCE_DIR}/../shared/data)
+add_test(NAME cli.eval_raw_equals_native_ms_ilc COMMAND sh ${EVAL_RVN} ${WC}
+  ${SHARED}/formats/ms-ilc/5dda333c9191710006b5732a.txt ${CMAKE_CURRENT_BINARY_DIR}/rvn_ms_ilc
+  ${SHARED}/real/ms-ilc/site1_B1_5dda333c9191710006b5732a/meta.json)
+set_tests_properties(cli.eval_raw_equals_native_ms_ilc PROPERTIES LABELS cli SKIP_RETURN_CODE 77
+  PASS_REGULAR_EXPRESSION "same table.*\\| ms-ilc +\\| palm +\\| dist +\\| complementary +\\| +1 \\| +17 \\|")

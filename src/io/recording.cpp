@@ -4,6 +4,7 @@
 #include <filesystem>
 #include <fstream>
 #include <string>
+#include <utility>
 
 #include "readers/common.hpp"
 #include "sensor_check.hpp"
@@ -80,7 +81,29 @@ bool phyphox_header(const std::string& path) {
   return starts_with(first_line(path), "\"Time (s)\"");
 }
 
+/// Every field `from` sets replaces `into`'s.
+void merge_meta(TraceMeta& into, const TraceMeta& from) {
+  for (auto [dst, src] : {std::pair{&into.dataset, &from.dataset}, {&into.trace, &from.trace},
+                          {&into.device, &from.device}, {&into.os, &from.os},
+                          {&into.placement_detail, &from.placement_detail},
+                          {&into.environment, &from.environment},
+                          {&into.truth_kind, &from.truth_kind}, {&into.licence, &from.licence},
+                          {&into.notes, &from.notes}})
+    if (!src->empty()) *dst = *src;
+  if (!from.placement_label.empty()) {
+    into.placement_label = from.placement_label;
+    into.placement = from.placement;
+  }
+  if (from.magnetic_disturbance) into.magnetic_disturbance = from.magnetic_disturbance;
+  if (from.date_year) into.date_year = from.date_year;
+  if (from.location) into.location = from.location;
+}
+
 }  // namespace
+
+std::string sidecar_meta_path(const std::string& path) {
+  return is_dir(path) ? join(path, "meta.json") : path + ".meta.json";
+}
 
 RecordingFormat detect_format(const std::string& path) {
   if (is_file(path)) return detect_file(path);
@@ -145,6 +168,12 @@ Trace read_recording(const std::string& path, const ReadOptions& options) {
                        "folder, or a Microsoft ILC or IPIN log file; see docs/formats.md)");
   }
   if (trace.accelerometer.empty()) throw InputError(path, 0, "no accelerometer samples");
+  if (const std::string side = sidecar_meta_path(path); is_file(side)) {
+    merge_meta(trace.meta, read_meta_file(side));
+    report.files.push_back(side);
+    report.notes.push_back("meta: " + side + " (walkcompass meta.json beside the recording) "
+                           "replaces the fields it sets");
+  }
   detail::check_trace(trace, summary);
   return trace;
 }

@@ -378,6 +378,8 @@ Trace read_trace(const std::string& dir, const ReadOptions& options) {
   return t;
 }
 
+TraceMeta read_meta_file(const std::string& path) { return parse_meta(path); }
+
 TraceMeta read_meta(const std::string& dir) {
   const std::string p = join_path(dir, "meta.json");
   if (!regular_file_exists(p)) return {};

@@ -12,5 +12,6 @@ void register_eval(CLI::App& app);
 void register_hwa(CLI::App& app);
 void register_geomag(CLI::App& app);
 void register_info(CLI::App& app);
+void register_convert(CLI::App& app);
 
 }  // namespace walkcompass::cli

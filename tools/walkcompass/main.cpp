@@ -19,7 +19,10 @@ int main(int argc, char** argv) {
       "  walkcompass hwa CORPUS           human-walk analysis: acceleration around heel strikes\n"
       "  walkcompass simulate -o DIR      a synthetic walk with exact truth\n"
       "  walkcompass geomag --lat --lon   the Earth's magnetic field (WMM2025) at a place and date\n"
-      "  walkcompass info PATH            what a recording is (any supported format)\n"};
+      "  walkcompass info PATH            what a recording is (any supported format)\n"
+      "  walkcompass convert PATH -o DIR  any supported recording as a walkcompass trace\n\n"
+      "Bad rows are skipped and counted (summary on stderr; --strict makes them errors):\n"
+      "docs/bad-input.md.\n"};
   app.require_subcommand(1);
   walkcompass::cli::register_run(app);
   walkcompass::cli::register_batch(app);
@@ -28,6 +31,7 @@ int main(int argc, char** argv) {
   walkcompass::cli::register_simulate(app);
   walkcompass::cli::register_geomag(app);
   walkcompass::cli::register_info(app);
+  walkcompass::cli::register_convert(app);
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {

@@ -75,6 +75,13 @@ struct ReadOptions {
 /// wrong as a whole (empty, header only, unexpected units...) and, with options.strict, for the
 /// first bad row. Nothing is dropped silently: a bad row is counted in options.summary, and what
 /// a reader drops, sorts or converts is listed in the report's notes.
+///
+/// A walkcompass meta.json beside a raw recording (FILE.meta.json for a one-file format,
+/// DIR/meta.json for a folder) adds what the raw format does not say (placement, site, date,
+/// dataset...): every field it sets replaces the reader's (noted in the report).
 [[nodiscard]] Trace read_recording(const std::string& path, const ReadOptions& options = {});
+
+/// The sidecar meta.json read_recording looks for beside a raw recording at `path`.
+[[nodiscard]] std::string sidecar_meta_path(const std::string& path);
 
 }  // namespace walkcompass::io

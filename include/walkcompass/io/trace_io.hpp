@@ -41,6 +41,9 @@ StreamCounts stream_samples(const std::string& dir,
 
 /// Reads only meta.json of a trace directory (empty TraceMeta when there is none).
 [[nodiscard]] TraceMeta read_meta(const std::string& dir);
+/// Reads a meta.json file (any name; format of trace-format.md). Throws InputError when it
+/// cannot be read or is malformed.
+[[nodiscard]] TraceMeta read_meta_file(const std::string& path);
 
 /// True when `dir` looks like a trace directory (has accelerometer.csv).
 [[nodiscard]] bool is_trace_dir(const std::string& dir);

@@ -1,0 +1,45 @@
+// walkcompass convert PATH -o DIR: any recording run reads, written as a walkcompass trace
+// directory (format v1) with what its reader converted.
+#include <iostream>
+#include <memory>
+
+#include "commands.hpp"
+#include "options.hpp"
+#include "walkcompass/io/recording.hpp"
+#include "walkcompass/io/trace_io.hpp"
+
+namespace walkcompass::cli {
+
+void register_convert(CLI::App& app) {
+  auto* cmd = app.add_subcommand(
+      "convert",
+      "Write a recording in any format walkcompass reads (docs/formats.md) as a walkcompass trace\n"
+      "directory (format v1: m/s^2 with gravity, rad/s, uT, Android axes, s; truth.csv from the\n"
+      "format's waypoints where it has them, meta.json). Bad rows are skipped and counted as in\n"
+      "'run' (summary on stderr; --strict: the first one is an error).");
+  struct Args {
+    std::string path;
+    std::string output;
+    bool strict = false;
+  };
+  auto args = std::make_shared<Args>();
+  cmd->add_option("PATH", args->path, "the recording (a directory or a file)")->required();
+  cmd->add_option("-o,--output", args->output, "the trace directory to write")->required();
+  add_strict_option(*cmd, args->strict);
+  cmd->callback([args] {
+    io::ReadReport report;
+    io::InputSummary summary;
+    io::ReadOptions opt;
+    opt.report = &report;
+    opt.summary = &summary;
+    opt.strict = args->strict;
+    const Trace trace = io::read_recording(args->path, opt);
+    io::write_trace(trace, args->output);
+    std::cerr << "walkcompass: " << args->path << ": " << io::to_string(report.format)
+              << " recording written as " << args->output << '\n';
+    for (const auto& note : report.notes) std::cerr << "walkcompass:   converted: " << note << '\n';
+    print_input_summary("walkcompass: ", args->path, summary);
+  });
+}
+
+}  // namespace walkcompass::cli
