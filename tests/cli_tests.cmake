@@ -159,17 +159,19 @@ add_test(NAME cli.eval_drop_gyroscope COMMAND sh -c
 set_tests_properties(cli.eval_drop_gyroscope PROPERTIES LABELS cli
   PASS_REGULAR_EXPRESSION "gyroscope dropped\\).*differs")
 
-# ---- eval through the raw-format readers: the same table as through the native trace ----------
-set(EVAL_RVN ${CMAKE_CURRENT_SOURCE_DIR}/cli/eval_raw_vs_native.sh)
-add_test(NAME cli.eval_raw_equals_native_fixture COMMAND sh ${EVAL_RVN} ${WC}
+# ---- walkcompass convert: a raw recording and the trace converted from it evaluate the same ----
+# (tests/cli/convert_eval_same.sh; the raw readers against the corpus's own traces are the real
+# tests RawReadersEqualNative.*, tests/real/raw_readers_real_test.cpp.)
+set(EVAL_RVN ${CMAKE_CURRENT_SOURCE_DIR}/cli/convert_eval_same.sh)
+add_test(NAME cli.convert_eval_same_fixture COMMAND sh ${EVAL_RVN} ${WC}
   ${FORMATS}/ms-ilc/5dda333c9191710006b5732a.txt ${CMAKE_CURRENT_BINARY_DIR}/rvn_fixture)
-set_tests_properties(cli.eval_raw_equals_native_fixture PROPERTIES LABELS cli
+set_tests_properties(cli.convert_eval_same_fixture PROPERTIES LABELS cli
   PASS_REGULAR_EXPRESSION "same table")
-# The whole MS ILC recording of the corpus (../shared/data/formats), with the corpus trace's
-# meta.json beside it: 26 heel strikes, 17 scored headings. Skipped without the shared data.
+# The whole MS ILC recording of the shared data, with the corpus trace's meta.json beside it:
+# 17 scored headings. Skipped (exit 77) without the shared data.
 set(SHARED ${PROJECT_SOURCE_DIR}/../shared/data)
-add_test(NAME cli.eval_raw_equals_native_ms_ilc COMMAND sh ${EVAL_RVN} ${WC}
+add_test(NAME cli.convert_eval_same_ms_ilc COMMAND sh ${EVAL_RVN} ${WC}
   ${SHARED}/formats/ms-ilc/5dda333c9191710006b5732a.txt ${CMAKE_CURRENT_BINARY_DIR}/rvn_ms_ilc
   ${SHARED}/real/ms-ilc/site1_B1_5dda333c9191710006b5732a/meta.json)
-set_tests_properties(cli.eval_raw_equals_native_ms_ilc PROPERTIES LABELS cli SKIP_RETURN_CODE 77
+set_tests_properties(cli.convert_eval_same_ms_ilc PROPERTIES LABELS "cli;real" SKIP_RETURN_CODE 77
   PASS_REGULAR_EXPRESSION "same table.*\\| ms-ilc +\\| palm +\\| dist +\\| complementary +\\| +1 \\| +17 \\|")
