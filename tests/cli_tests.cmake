@@ -101,6 +101,20 @@ add_test(NAME cli.eval_jobs_identical COMMAND sh -c
 set_tests_properties(cli.eval_jobs_identical PROPERTIES LABELS cli FIXTURES_REQUIRED sim_trace
   PASS_REGULAR_EXPRESSION "identical")
 
+# One test per "CASE|ARGS|REGEX" item: `walkcompass ARGS`, its stderr (stdout thrown away) and
+# then "exit=STATUS" must match REGEX; named cli.PREFIX_CASE, needing the fixture FIXTURE.
+function(wc_stderr_cases prefix fixture)
+  foreach(case IN LISTS ARGN)
+    string(REPLACE "|" ";" parts "${case}")
+    list(GET parts 0 name)
+    list(GET parts 1 args)
+    list(GET parts 2 regex)
+    add_test(NAME cli.${prefix}_${name} COMMAND sh -c "\"$0\" ${args} 2>&1 >/dev/null; echo \"exit=$?\"" ${WC})
+    set_tests_properties(cli.${prefix}_${name} PROPERTIES LABELS cli FIXTURES_REQUIRED ${fixture}
+      PASS_REGULAR_EXPRESSION "${regex}")
+  endforeach()
+endfunction()
+
 # ---- bad input (docs/bad-input.md): one test per row of its matrix --------------------------
 # The cases are written by tests/cli/make_bad_inputs.sh from the committed sample (see there for
 # what each folder holds and at which lines).
@@ -108,7 +122,7 @@ set(BAD ${CMAKE_CURRENT_BINARY_DIR}/bad_inputs)
 add_test(NAME cli.bad_inputs_setup COMMAND sh ${CMAKE_CURRENT_SOURCE_DIR}/cli/make_bad_inputs.sh
   ${SAMPLE} ${BAD} ${FORMATS}/ms-ilc/5dda333c9191710006b5732a.txt)
 set_tests_properties(cli.bad_inputs_setup PROPERTIES LABELS cli FIXTURES_SETUP bad_inputs)
-# "CASE|ARGS|REGEX": the command's stderr (stdout thrown away) and then its exit status.
+# "CASE|ARGS|REGEX" (wc_stderr_cases).
 set(WC_BAD_CASES
   "rows_counted|run ${BAD}/rows -o ${BAD}/rows.csv|accelerometer: read 3000, used 2992, rejected 8.*2 x non-finite value, lines 5, 9: non-finite value 'NaN' in column 'y'.*3 x wrong field count, lines 12, 20, 25: expected 4 fields \\(t,x,y,z\\), found 5 \\(decimal commas\\? numbers need a decimal point\\).*1 x duplicated timestamp, line 30: .*\\(the first is kept\\).*1 x time goes backwards, line 40: .*1 x truncated last line, line 3001: .*\\(last line, no line end: truncated\\?\\).*exit=0"
   "rows_strict|run ${BAD}/rows --strict -o ${BAD}/rows_strict.csv|error: [^\n]*rows/accelerometer.csv:5: non-finite value 'NaN' in column 'y'.*exit=2"
@@ -128,15 +142,7 @@ set(WC_BAD_CASES
   "info_strict|info --strict ${BAD}/rows|rows/accelerometer.csv:5: non-finite.*exit=2"
   "eval_counts|eval ${BAD}/rows ${SAMPLE}|walkcompass eval: [^\n]*rows: accelerometer: read 3000, used 2992, rejected 8.*input, all recordings: accelerometer: read 26683, used 26675, rejected 8.*2 evaluated, 0 failed.*exit=0"
   "eval_strict|eval --strict ${BAD}/rows ${SAMPLE}|cannot read trace: [^\n]*rows/accelerometer.csv:5: non-finite.*1 evaluated, 1 failed.*exit=1")
-foreach(case IN LISTS WC_BAD_CASES)
-  string(REPLACE "|" ";" parts "${case}")
-  list(GET parts 0 name)
-  list(GET parts 1 args)
-  list(GET parts 2 regex)
-  add_test(NAME cli.bad_${name} COMMAND sh -c "\"$0\" ${args} 2>&1 >/dev/null; echo \"exit=$?\"" ${WC})
-  set_tests_properties(cli.bad_${name} PROPERTIES LABELS cli FIXTURES_REQUIRED bad_inputs
-    PASS_REGULAR_EXPRESSION "${regex}")
-endforeach()
+wc_stderr_cases(bad bad_inputs ${WC_BAD_CASES})
 # What the output CSV (stdout) holds in these cases (tests/cli/check_steps.sh): "CASE|TRACE|CHECK|REGEX".
 set(WC_BAD_OUTPUT
   "still_header_only|${BAD}/still|header_only|^1 line\\(s\\)\ncheck header_only passed"
@@ -175,3 +181,32 @@ add_test(NAME cli.convert_eval_same_ms_ilc COMMAND sh ${EVAL_RVN} ${WC}
   ${SHARED}/real/ms-ilc/site1_B1_5dda333c9191710006b5732a/meta.json)
 set_tests_properties(cli.convert_eval_same_ms_ilc PROPERTIES LABELS "cli;real" SKIP_RETURN_CODE 77
   PASS_REGULAR_EXPRESSION "same table.*\\| ms-ilc +\\| palm +\\| dist +\\| complementary +\\| +1 \\| +17 \\|")
+
+# ---- any CSV file with --columns (docs/formats.md, "Any CSV file") -----------------------------
+# The committed sample written as one wide CSV file (tests/cli/make_wide_csv.sh: time in ms, one
+# axis negated, sensors interleaved with empty cells; and a ';' + decimal-comma copy) reads back
+# to exactly the same step CSV as the sample itself.
+set(WIDE ${CMAKE_CURRENT_BINARY_DIR}/wide_csv)
+set(WIDE_MAP "t=time_ms:ms,ax=acc_x,ay=-acc_y_neg,az=acc_z,gx=gyr_x,gy=gyr_y,gz=gyr_z,mx=mag_x,my=mag_y,mz=mag_z")
+add_test(NAME cli.columns_setup COMMAND sh ${CMAKE_CURRENT_SOURCE_DIR}/cli/make_wide_csv.sh ${SAMPLE} ${WIDE})
+set_tests_properties(cli.columns_setup PROPERTIES LABELS cli FIXTURES_SETUP wide_csv)
+foreach(f walk walk_semicolon)
+  add_test(NAME cli.columns_same_as_native_${f} COMMAND sh -c
+    "\"$0\" run \"$1\" 2>/dev/null > \"$3.native\" && \"$0\" run \"$2\" --columns \"$4\" 2>/dev/null > \"$3.csv\" && [ -s \"$3.csv\" ] && cmp \"$3.native\" \"$3.csv\" && echo identical"
+    ${WC} ${SAMPLE} ${WIDE}/${f}.csv ${WIDE}/${f}_steps ${WIDE_MAP})
+  set_tests_properties(cli.columns_same_as_native_${f} PROPERTIES LABELS cli FIXTURES_REQUIRED wide_csv
+    PASS_REGULAR_EXPRESSION "identical")
+endforeach()
+# "CASE|ARGS|REGEX" (wc_stderr_cases).
+set(WC_COLUMNS_CASES
+  "run_report|run ${WIDE}/walk.csv --columns ${WIDE_MAP} -o ${WIDE}/run.csv|csv recording.*ay = -'acc_y_neg': sign flipped.*not used: columns not in --columns: 'label'.*accelerometer: read 23683, used 23683, rejected 0.*gyroscope: read 23625, used 23625.*magnetometer: read 5903, used 5903.*exit=0"
+  "missing_axes|run ${WIDE}/walk.csv --columns t=time_ms:ms,ax=acc_x|error: --columns: ax, ay and az are required.*exit=2"
+  "unknown_column|run ${WIDE}/walk.csv --columns t=time:ms,ax=acc_x,ay=acc_y,az=acc_z|error: [^\n]*walk.csv:1: t=time: no column 'time' in the header \\(its columns: 'time_ms', 'acc_x'.*exit=2"
+  "unknown_unit|run ${WIDE}/walk.csv --columns t=time_ms:hours,ax=acc_x,ay=acc_y_neg,az=acc_z|error: --columns: [^\n]*unknown unit 'hours' for t \\(s, ms, us, ns\\).*exit=2")
+wc_stderr_cases(columns wide_csv ${WC_COLUMNS_CASES})
+add_test(NAME cli.columns_info COMMAND ${WC} info ${WIDE}/walk_semicolon.csv --columns ${WIDE_MAP})
+set_tests_properties(cli.columns_info PROPERTIES LABELS cli FIXTURES_REQUIRED wide_csv
+  PASS_REGULAR_EXPRESSION "format: +csv \\(--columns t=time_ms:ms,.*clock: +column 'time_ms' in ms, minus the first row's.*accelerometer +23683 samples.*200\\.0 Hz.*semicolons: numbers read with a decimal point or a decimal comma")
+add_test(NAME cli.columns_help COMMAND ${WC} run --help)
+set_tests_properties(cli.columns_help PROPERTIES LABELS cli
+  PASS_REGULAR_EXPRESSION "--columns.*KEY=COLUMN\\[:UNIT\\].*--columns t=timestamp_ms:ms,ax=acc_x:g")

@@ -7,6 +7,7 @@
 #include <utility>
 
 #include "readers/common.hpp"
+#include "readers/generic_csv.hpp"
 #include "sensor_check.hpp"
 #include "walkcompass/io/trace_io.hpp"
 
@@ -28,6 +29,7 @@ std::string_view to_string(RecordingFormat f) noexcept {
     case RecordingFormat::ipin: return "ipin";
     case RecordingFormat::inria_android: return "inria-android";
     case RecordingFormat::inria_ios: return "inria-ios";
+    case RecordingFormat::csv: return "csv";
     case RecordingFormat::unknown: break;
   }
   return "unknown";
@@ -37,7 +39,8 @@ std::vector<RecordingFormat> recording_formats() {
   return {RecordingFormat::walkcompass,   RecordingFormat::phyphox,
           RecordingFormat::phyphox_raw,   RecordingFormat::sensor_logger,
           RecordingFormat::ms_ilc,        RecordingFormat::ipin,
-          RecordingFormat::inria_android, RecordingFormat::inria_ios};
+          RecordingFormat::inria_android, RecordingFormat::inria_ios,
+          RecordingFormat::csv};
 }
 
 std::optional<RecordingFormat> recording_format_from_string(std::string_view s) noexcept {
@@ -135,9 +138,15 @@ Trace read_recording(const std::string& path, const ReadOptions& options) {
   summary.clear();
   const readers::RowPolicy rows{summary, options.strict};
   if (!is_file(path) && !is_dir(path)) throw InputError(path, 0, "no such file or directory");
-  const RecordingFormat format = options.format ? *options.format : detect_format(path);
+  const RecordingFormat format = options.columns ? RecordingFormat::csv
+                                 : options.format ? *options.format
+                                                  : detect_format(path);
   report.format = format;
-  const bool file_format = format == RecordingFormat::ms_ilc || format == RecordingFormat::ipin;
+  if (format == RecordingFormat::csv && !options.columns)
+    throw InputError(path, 0, "the csv format needs a column map (--columns t=COLUMN,ax=COLUMN,...; "
+                              "docs/formats.md)");
+  const bool file_format = format == RecordingFormat::ms_ilc || format == RecordingFormat::ipin ||
+                           format == RecordingFormat::csv;
   if (file_format && !is_file(path))
     throw InputError(path, 0, std::string("a ") + std::string(to_string(format)) + " recording is one file, not a directory");
   const bool dir_format = format != RecordingFormat::phyphox_raw && !file_format;
@@ -161,6 +170,7 @@ Trace read_recording(const std::string& path, const ReadOptions& options) {
     case RecordingFormat::ipin: trace = readers::read_ipin(path, report, rows); break;
     case RecordingFormat::inria_android: trace = readers::read_inria_android(path, report, rows); break;
     case RecordingFormat::inria_ios: trace = readers::read_inria_ios(path, report, rows); break;
+    case RecordingFormat::csv: trace = readers::read_generic_csv(path, *options.columns, report, rows); break;
     case RecordingFormat::unknown:
       throw InputError(path, 0,
                        "not a recording walkcompass can read (a walkcompass trace directory, a "

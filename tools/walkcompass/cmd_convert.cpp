@@ -21,11 +21,13 @@ void register_convert(CLI::App& app) {
     std::string path;
     std::string output;
     bool strict = false;
+    std::string columns;
   };
   auto args = std::make_shared<Args>();
   cmd->add_option("PATH", args->path, "the recording (a directory or a file)")->required();
   cmd->add_option("-o,--output", args->output, "the trace directory to write")->required();
   add_strict_option(*cmd, args->strict);
+  add_columns_option(*cmd, args->columns);
   cmd->callback([args] {
     io::ReadReport report;
     io::InputSummary summary;
@@ -33,6 +35,7 @@ void register_convert(CLI::App& app) {
     opt.report = &report;
     opt.summary = &summary;
     opt.strict = args->strict;
+    opt.columns = column_map(args->columns);
     const Trace trace = io::read_recording(args->path, opt);
     io::write_trace(trace, args->output);
     std::cerr << "walkcompass: " << args->path << ": " << io::to_string(report.format)

@@ -285,16 +285,20 @@ void register_info(CLI::App& app) {
     std::string path;
     std::string format = "auto";
     bool strict = false;
+    std::string columns;
   };
   auto args = std::make_shared<Args>();
   cmd->add_option("PATH", args->path, "recording: a directory or a file")->required();
   std::string names = "auto";
-  for (const auto f : io::recording_formats()) names += "|" + std::string(io::to_string(f));
+  for (const auto f : io::recording_formats())
+    if (f != io::RecordingFormat::csv) names += "|" + std::string(io::to_string(f));
   cmd->add_option("--format", args->format, "read as this format instead of detecting it: " + names)
       ->capture_default_str();
   add_strict_option(*cmd, args->strict);
+  add_columns_option(*cmd, args->columns);
   cmd->callback([args] {
     io::ReadOptions opt;
+    opt.columns = column_map(args->columns);
     io::ReadReport report;
     io::InputSummary summary;
     opt.report = &report;
@@ -309,7 +313,9 @@ void register_info(CLI::App& app) {
     std::ostream& o = std::cout;
     o << "path:        " << args->path << '\n';
     o << "format:      " << io::to_string(report.format)
-      << (opt.format ? " (as requested)" : " (detected)") << '\n';
+      << (opt.columns ? " (--columns " + opt.columns->text + ")"
+                      : opt.format ? std::string(" (as requested)") : std::string(" (detected)"))
+    << '\n';
     if (!tr.meta.device.empty() || !tr.meta.os.empty())
       o << "device:      " << (tr.meta.device.empty() ? "unknown" : tr.meta.device)
         << (tr.meta.os.empty() ? "" : " (" + tr.meta.os + ")") << '\n';

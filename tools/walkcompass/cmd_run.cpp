@@ -36,17 +36,20 @@ void register_run(CLI::App& app) {
     std::string output = "-";
     EstimatorOptions est;
     bool strict = false;
+    std::string columns;
   };
   auto args = std::make_shared<Args>();
   cmd->add_option("TRACE", args->trace,
                   "a recording: walkcompass trace directory (format v1), phyphox export, Sensor\n"
                   "Logger export, MS indoor-location log, IPIN logfile or Inria benchmark\n"
-                  "folder (detected from the path; see docs/formats.md)")
+                  "folder (detected from the path; see docs/formats.md), or any CSV file with\n"
+                  "--columns")
       ->required();
   cmd->add_option("-o,--output", args->output, "output CSV file ('-' = standard output)")
       ->capture_default_str();
   add_estimator_options(*cmd, args->est);
   add_strict_option(*cmd, args->strict);
+  add_columns_option(*cmd, args->columns);
   cmd->footer(
       "Bad input (docs/bad-input.md): rows that cannot be used are skipped and counted; the run\n"
       "ends with a summary on stderr (rows read, used, rejected per sensor, with the reasons and\n"
@@ -64,8 +67,9 @@ void register_run(CLI::App& app) {
       return file;
     };
     io::InputSummary summary;
-    const RunSummary sum =
-        run_trace(args->trace, args->est, open_output, &std::cerr, args->strict, &summary);
+    const auto columns = column_map(args->columns);
+    const RunSummary sum = run_trace(args->trace, args->est, open_output, &std::cerr, args->strict,
+                                     &summary, columns ? &*columns : nullptr);
     const std::size_t* counts = sum.samples;
     const std::size_t steps = sum.steps, with_estimate = sum.with_estimate;
     print_input_summary("walkcompass: ", args->trace, summary);

@@ -55,6 +55,28 @@ void add_strict_option(CLI::App& cmd, bool& strict) {
                "counted in the summary on stderr (docs/bad-input.md)");
 }
 
+void add_columns_option(CLI::App& cmd, std::string& spec) {
+  cmd.add_option("--columns", spec,
+                 "read the recording as a CSV file of any layout, with this column map:\n"
+                 "  KEY=COLUMN[:UNIT],KEY=COLUMN[:UNIT],...\n"
+                 "KEY: t (time), ax ay az (accelerometer, WITH gravity), gx gy gz (gyroscope),\n"
+                 "mx my mz (magnetometer); t and ax ay az required, gyroscope and magnetometer\n"
+                 "optional (all three axes or none). COLUMN: a header name, or a column number\n"
+                 "(1 = first) for a file without a header; -COLUMN flips the sign. UNIT on t:\n"
+                 "s (default), ms, us, ns; on any one axis of a sensor, for its three axes:\n"
+                 "m/s^2 (default) or g; rad/s (default) or deg/s; uT (default), nT, mT or G.\n"
+                 "Axes: the phone's, Android convention (x right, y top edge, z out of the\n"
+                 "screen); map and negate columns to get there. Separator: ';' or tab when the\n"
+                 "first line has one (then decimal commas are read), else ','. Example:\n"
+                 "  --columns t=timestamp_ms:ms,ax=acc_x:g,ay=acc_y,az=acc_z,gx=gyr_x:deg/s,gy=gyr_y,gz=gyr_z\n"
+                 "(docs/formats.md, 'Any CSV file')");
+}
+
+std::optional<io::ColumnMap> column_map(const std::string& spec) {
+  if (spec.empty()) return std::nullopt;
+  return io::parse_column_map(spec);
+}
+
 void print_input_summary(std::string_view prefix, const std::string& path,
                          const io::InputSummary& summary) {
   const std::string p = std::string(prefix) + path + ": ";

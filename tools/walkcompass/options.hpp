@@ -6,6 +6,7 @@
 #include <string>
 
 #include "walkcompass/io/input_summary.hpp"
+#include "walkcompass/io/recording.hpp"
 #include "walkcompass/settings.hpp"
 #include "walkcompass/trace.hpp"
 
@@ -30,6 +31,13 @@ EstimatorSettings make_settings(const EstimatorOptions& o, const TraceMeta& meta
 
 /// The --strict flag of every command that reads input (docs/bad-input.md).
 void add_strict_option(CLI::App& cmd, bool& strict);
+/// The --columns option (a CSV file of any layout: docs/formats.md "Any CSV file"); `spec`
+/// receives the map as written.
+void add_columns_option(CLI::App& cmd, std::string& spec);
+/// The parsed map of --columns (nullopt when it was not given); throws InputError naming
+/// --columns for a bad map.
+[[nodiscard]] std::optional<io::ColumnMap> column_map(const std::string& spec);
+
 /// The input summary of `path` on stderr, every line starting with `prefix` (e.g.
 /// "walkcompass: "): rows read, used, rejected per stream (with reasons and the first line
 /// numbers when some were rejected), then the warnings.

@@ -10,15 +10,16 @@ namespace walkcompass::cli {
 
 RunSummary run_trace(const std::string& path, const EstimatorOptions& options,
                      const std::function<std::ostream&()>& open_output, std::ostream* log,
-                     bool strict, io::InputSummary* input) {
+                     bool strict, io::InputSummary* input, const io::ColumnMap* columns) {
   // A native trace directory is streamed (memory independent of its length); other formats
   // are read whole by their reader, converted, then run the same way.
-  const bool native = io::detect_format(path) == io::RecordingFormat::walkcompass;
+  const bool native = !columns && io::detect_format(path) == io::RecordingFormat::walkcompass;
   io::ReadReport report;
   io::InputSummary local_summary;
   io::ReadOptions ropts;
   ropts.strict = strict;
   ropts.summary = input ? input : &local_summary;
+  if (columns) ropts.columns = *columns;
   Trace trace;
   if (native) {
     trace.meta = io::read_meta(path);

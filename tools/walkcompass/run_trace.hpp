@@ -29,9 +29,11 @@ struct RunSummary {
 /// recording was found and read or opened, so that bad input creates no output). `log`: where the diagnostics of `run` go
 /// (format, conversions, counts, the magnetic-north notice); nullptr = silent. Throws
 /// InputError on bad input. `strict`: any rejected row is an error (InputError). `input`, when
-/// given, receives the rows read, used and rejected per sensor (docs/bad-input.md).
+/// given, receives the rows read, used and rejected per sensor (docs/bad-input.md). `columns`,
+/// when given: `path` is a CSV file read with this column map (--columns).
 RunSummary run_trace(const std::string& path, const EstimatorOptions& options,
                      const std::function<std::ostream&()>& open_output, std::ostream* log,
-                     bool strict = false, io::InputSummary* input = nullptr);
+                     bool strict = false, io::InputSummary* input = nullptr,
+                     const io::ColumnMap* columns = nullptr);
 
 }  // namespace walkcompass::cli

@@ -8,6 +8,8 @@
 // the truth on one clock in seconds that starts near 0.
 #pragma once
 
+#include <array>
+#include <cstddef>
 #include <optional>
 #include <string>
 #include <string_view>
@@ -30,10 +32,11 @@ enum class RecordingFormat {
   ipin,           ///< IPIN competition smartphone logfile (GetSensorData app, one .txt file)
   inria_android,  ///< Inria attitude benchmark, Android logger folder
   inria_ios,      ///< Inria attitude benchmark, iOS logger folder
+  csv,            ///< any CSV file, read with a column map (ReadOptions::columns); never detected
 };
 
 /// "walkcompass", "phyphox", "phyphox-raw", "sensor-logger", "ms-ilc", "ipin",
-/// "inria-android", "inria-ios", "unknown".
+/// "inria-android", "inria-ios", "csv", "unknown".
 [[nodiscard]] std::string_view to_string(RecordingFormat f) noexcept;
 /// The inverse of to_string (also accepts '_' for '-'); nullopt for an unknown name.
 [[nodiscard]] std::optional<RecordingFormat> recording_format_from_string(std::string_view s) noexcept;
@@ -50,9 +53,41 @@ struct ReadReport {
   std::vector<std::string> ignored;  ///< streams/files present but not used, and why
 };
 
+/// Which column of a CSV file of any layout holds what, in which unit (RecordingFormat::csv;
+/// docs/formats.md, "Any CSV file"). Made by parse_column_map.
+struct ColumnMap {
+  struct Column {
+    std::string name;        ///< the header's name (matched ignoring case, quotes and blanks)
+    std::size_t number = 0;  ///< or the 1-based column number (0: by name)
+    bool negate = false;     ///< written "-COLUMN": the value's sign is flipped
+  };
+  /// Index of each key in `columns`: t, then ax ay az, gx gy gz, mx my mz.
+  static constexpr std::array<const char*, 10> kKeys = {"t",  "ax", "ay", "az", "gx",
+                                                        "gy", "gz", "mx", "my", "mz"};
+  std::array<std::optional<Column>, 10> columns;
+  std::string time_unit = "s";      ///< s | ms | us | ns
+  std::string acc_unit = "m/s^2";   ///< m/s^2 | g
+  std::string gyro_unit = "rad/s";  ///< rad/s | deg/s
+  std::string mag_unit = "uT";      ///< uT | nT | mT | G
+  std::string text;                 ///< the map as written
+};
+
+/// Parses a column map "KEY=COLUMN[:UNIT],KEY=COLUMN[:UNIT],..." (blanks around items ignored).
+/// KEY: t (time), ax ay az (accelerometer, with gravity), gx gy gz (gyroscope), mx my mz
+/// (magnetometer); t and ax, ay, az are required, gx..gz and mx..mz all three or none. COLUMN: a
+/// header name, or a column number (1 = first; then a first line that is not numbers is taken
+/// as a header); "-COLUMN" flips the sign. UNIT, on t or on any axis of a sensor (then it is the
+/// unit of its three axes): t s|ms|us|ns; accelerometer m/s^2|g; gyroscope rad/s|deg/s;
+/// magnetometer uT|nT|mT|G. Defaults: s, m/s^2, rad/s, uT. Throws InputError("--columns", 0,
+/// what is wrong) for a bad map.
+[[nodiscard]] ColumnMap parse_column_map(std::string_view spec);
+
 struct ReadOptions {
   /// Read as this format instead of detecting it.
   std::optional<RecordingFormat> format;
+  /// Read the file as a CSV file with this column map (RecordingFormat::csv), whatever it looks
+  /// like.
+  std::optional<ColumnMap> columns;
   /// When set, filled with what was read and converted (cleared first).
   ReadReport* report = nullptr;
   /// Bad rows (malformed or non-finite number, wrong number of fields, truncated last line,

@@ -109,7 +109,7 @@ TEST(Recording, FormatNames) {
     EXPECT_EQ(recording_format_from_string(to_string(f)), f);
   }
   EXPECT_EQ(recording_format_from_string("Sensor_Logger"), RecordingFormat::sensor_logger);
-  EXPECT_FALSE(recording_format_from_string("csv").has_value());
+  EXPECT_FALSE(recording_format_from_string("xlsx").has_value());
 }
 
 TEST(Recording, DetectsCommittedFixtures) {
