@@ -165,23 +165,6 @@ add_test(NAME cli.eval_drop_gyroscope COMMAND sh -c
 set_tests_properties(cli.eval_drop_gyroscope PROPERTIES LABELS cli
   PASS_REGULAR_EXPRESSION "gyroscope dropped\\).*differs")
 
-# ---- walkcompass convert: a raw recording and the trace converted from it evaluate the same ----
-# (tests/cli/convert_eval_same.sh; the raw readers against the corpus's own traces are the real
-# tests RawReadersEqualNative.*, tests/real/raw_readers_real_test.cpp.)
-set(EVAL_RVN ${CMAKE_CURRENT_SOURCE_DIR}/cli/convert_eval_same.sh)
-add_test(NAME cli.convert_eval_same_fixture COMMAND sh ${EVAL_RVN} ${WC}
-  ${FORMATS}/ms-ilc/5dda333c9191710006b5732a.txt ${CMAKE_CURRENT_BINARY_DIR}/rvn_fixture)
-set_tests_properties(cli.convert_eval_same_fixture PROPERTIES LABELS cli
-  PASS_REGULAR_EXPRESSION "same table")
-# The whole MS ILC recording of the shared data, with the corpus trace's meta.json beside it:
-# 17 scored headings. Skipped (exit 77) without the shared data.
-set(SHARED ${PROJECT_SOURCE_DIR}/../shared/data)
-add_test(NAME cli.convert_eval_same_ms_ilc COMMAND sh ${EVAL_RVN} ${WC}
-  ${SHARED}/formats/ms-ilc/5dda333c9191710006b5732a.txt ${CMAKE_CURRENT_BINARY_DIR}/rvn_ms_ilc
-  ${SHARED}/real/ms-ilc/site1_B1_5dda333c9191710006b5732a/meta.json)
-set_tests_properties(cli.convert_eval_same_ms_ilc PROPERTIES LABELS "cli;real" SKIP_RETURN_CODE 77
-  PASS_REGULAR_EXPRESSION "same table.*\\| ms-ilc +\\| palm +\\| dist +\\| complementary +\\| +1 \\| +17 \\|")
-
 # ---- any CSV file with --columns (docs/formats.md, "Any CSV file") -----------------------------
 # The committed sample written as one wide CSV file (tests/cli/make_wide_csv.sh: time in ms, one
 # axis negated, sensors interleaved with empty cells; and a ';' + decimal-comma copy) reads back
@@ -210,3 +193,48 @@ set_tests_properties(cli.columns_info PROPERTIES LABELS cli FIXTURES_REQUIRED wi
 add_test(NAME cli.columns_help COMMAND ${WC} run --help)
 set_tests_properties(cli.columns_help PROPERTIES LABELS cli
   PASS_REGULAR_EXPRESSION "--columns.*KEY=COLUMN\\[:UNIT\\].*--columns t=timestamp_ms:ms,ax=acc_x:g")
+
+# ---- walkcompass convert PATH -o DIR ---------------------------------------------------------
+# Bad rows are counted as by run; with --strict nothing is written; the recording itself is
+# refused as DIR; meta.json keeps where the trace came from.
+set(WC_CONVERT_CASES
+  "counts|convert ${BAD}/rows -o ${BAD}/rows_converted|written as [^\n]*rows_converted \\(walkcompass trace format v1\\).*accelerometer: read 3000, used 2992, rejected 8.*exit=0"
+  "strict|convert --strict ${BAD}/rows -o ${BAD}/rows_strict_converted|error: [^\n]*rows/accelerometer.csv:5: non-finite value 'NaN' in column 'y'.*exit=2"
+  "onto_itself|convert ${BAD}/no_mag -o ${BAD}/no_mag|error: [^\n]*no_mag: is the recording itself: write the trace elsewhere.*exit=2")
+wc_stderr_cases(convert bad_inputs ${WC_CONVERT_CASES})
+add_test(NAME cli.convert_strict_writes_nothing COMMAND sh -c
+  "rm -rf \"$1\"; \"$0\" convert --strict \"$2\" -o \"$1\" 2>/dev/null; test -e \"$1\" || echo nothing written"
+  ${WC} ${BAD}/rows_strict_nothing ${BAD}/rows)
+set_tests_properties(cli.convert_strict_writes_nothing PROPERTIES LABELS cli FIXTURES_REQUIRED bad_inputs
+  PASS_REGULAR_EXPRESSION "nothing written")
+# A raw MS ILC file: the trace has every stream, the truth from the waypoints, and its meta.json
+# says where it came from; `info` reads it as a walkcompass trace.
+add_test(NAME cli.convert_ms_ilc COMMAND sh -c
+  "rm -rf \"$2\"; \"$0\" convert \"$1\" -o \"$2\" 2>/dev/null && ls \"$2\" | tr '\\n' ' ' && grep -o 'walkcompass convert from ms-ilc recording [^;]*' \"$2/meta.json\" && \"$0\" info \"$2\" 2>/dev/null | grep -E '^(format|truth):'"
+  ${WC} ${FORMATS}/ms-ilc/5dda333c9191710006b5732a.txt ${CMAKE_CURRENT_BINARY_DIR}/convert_ms_ilc)
+set_tests_properties(cli.convert_ms_ilc PROPERTIES LABELS cli PASS_REGULAR_EXPRESSION
+  "accelerometer.csv gyroscope.csv magnetometer.csv meta.json truth.csv walkcompass convert from ms-ilc recording 5dda333c9191710006b5732a.txt.*format: +walkcompass \\(detected\\).*truth: +yes, [0-9]+ rows")
+# Any CSV file through --columns, converted, runs to the sample's output byte for byte.
+add_test(NAME cli.convert_columns_round_trip COMMAND sh -c
+  "rm -rf \"$2\"; \"$0\" convert \"$1\" --columns \"$3\" -o \"$2\" 2>/dev/null && \"$0\" run \"$2\" 2>/dev/null > \"$2.steps\" && \"$0\" run \"$4\" 2>/dev/null | cmp - \"$2.steps\" && echo identical"
+  ${WC} ${WIDE}/walk.csv ${WIDE}/walk_converted ${WIDE_MAP} ${SAMPLE})
+set_tests_properties(cli.convert_columns_round_trip PROPERTIES LABELS cli FIXTURES_REQUIRED wide_csv
+  PASS_REGULAR_EXPRESSION "identical")
+
+# ---- walkcompass convert: a raw recording and the trace converted from it evaluate the same ----
+# (tests/cli/convert_eval_same.sh; the raw readers against the corpus's own traces are the real
+# tests RawReadersEqualNative.*, tests/real/raw_readers_real_test.cpp.)
+set(EVAL_RVN ${CMAKE_CURRENT_SOURCE_DIR}/cli/convert_eval_same.sh)
+add_test(NAME cli.convert_eval_same_fixture COMMAND sh ${EVAL_RVN} ${WC}
+  ${FORMATS}/ms-ilc/5dda333c9191710006b5732a.txt ${CMAKE_CURRENT_BINARY_DIR}/rvn_fixture)
+set_tests_properties(cli.convert_eval_same_fixture PROPERTIES LABELS cli
+  PASS_REGULAR_EXPRESSION "same table")
+# The whole MS ILC recording of the shared data, with the corpus trace's meta.json beside it:
+# 17 scored headings. Skipped (exit 77) without the shared data.
+set(SHARED ${PROJECT_SOURCE_DIR}/../shared/data)
+add_test(NAME cli.convert_eval_same_ms_ilc COMMAND sh ${EVAL_RVN} ${WC}
+  ${SHARED}/formats/ms-ilc/5dda333c9191710006b5732a.txt ${CMAKE_CURRENT_BINARY_DIR}/rvn_ms_ilc
+  ${SHARED}/real/ms-ilc/site1_B1_5dda333c9191710006b5732a/meta.json)
+set_tests_properties(cli.convert_eval_same_ms_ilc PROPERTIES LABELS "cli;real" SKIP_RETURN_CODE 77
+  PASS_REGULAR_EXPRESSION "same table.*\\| ms-ilc +\\| palm +\\| dist +\\| complementary +\\| +1 \\| +17 \\|")
+

@@ -1,10 +1,13 @@
 // walkcompass convert PATH -o DIR: any recording run reads, written as a walkcompass trace
 // directory (format v1) with what its reader converted.
+#include <filesystem>
 #include <iostream>
 #include <memory>
+#include <string>
 
 #include "commands.hpp"
 #include "options.hpp"
+#include "walkcompass/io/input_error.hpp"
 #include "walkcompass/io/recording.hpp"
 #include "walkcompass/io/trace_io.hpp"
 
@@ -16,7 +19,11 @@ void register_convert(CLI::App& app) {
       "Write a recording in any format walkcompass reads (docs/formats.md) as a walkcompass trace\n"
       "directory (format v1: m/s^2 with gravity, rad/s, uT, Android axes, s; truth.csv from the\n"
       "format's waypoints where it has them, meta.json). Bad rows are skipped and counted as in\n"
-      "'run' (summary on stderr; --strict: the first one is an error).");
+      "'run' (summary on stderr; --strict: the first one is an error, nothing is written).\n"
+      "meta.json's notes gain what was converted (the source, its format, clock and\n"
+      "conversions); a walkcompass meta.json beside the recording (FILE.meta.json,\n"
+      "DIR/meta.json) gives what the format does not say (placement, site, date).\n"
+      "Files of DIR that a trace has (accelerometer.csv, ..., meta.json) are overwritten.");
   struct Args {
     std::string path;
     std::string output;
@@ -36,11 +43,22 @@ void register_convert(CLI::App& app) {
     opt.summary = &summary;
     opt.strict = args->strict;
     opt.columns = column_map(args->columns);
-    const Trace trace = io::read_recording(args->path, opt);
+    namespace fs = std::filesystem;
+    std::error_code ec;
+    if (fs::exists(args->output, ec) && fs::equivalent(args->path, args->output, ec))
+      throw InputError(args->output, 0, "is the recording itself: write the trace elsewhere");
+    Trace trace = io::read_recording(args->path, opt);
+    // Provenance, kept with the trace.
+    std::string from = "walkcompass convert from " + std::string(io::to_string(report.format)) +
+                       " recording " + fs::path(args->path).filename().string() + "; clock: " +
+                       report.clock;
+    for (const auto& note : report.notes) from += "; " + note;
+    trace.meta.notes = trace.meta.notes.empty() ? from : trace.meta.notes + " [" + from + "]";
     io::write_trace(trace, args->output);
     std::cerr << "walkcompass: " << args->path << ": " << io::to_string(report.format)
-              << " recording written as " << args->output << '\n';
+              << " recording written as " << args->output << " (walkcompass trace format v1)\n";
     for (const auto& note : report.notes) std::cerr << "walkcompass:   converted: " << note << '\n';
+    for (const auto& ig : report.ignored) std::cerr << "walkcompass:   not used: " << ig << '\n';
     print_input_summary("walkcompass: ", args->path, summary);
   });
 }
