@@ -5,6 +5,7 @@
 #include <filesystem>
 #include <fstream>
 #include <numbers>
+#include <random>
 #include <string>
 
 #include "walkcompass/io/recording.hpp"
@@ -14,12 +15,21 @@ namespace {
 
 namespace fs = std::filesystem;
 
+/// A name prefix unique to this process (tests of several builds may run at once).
+const std::string& unique_prefix() {
+  static const std::string p = [] {
+    std::random_device rd;
+    return "wc_csv_" + std::to_string(rd()) + std::to_string(rd()) + "_";
+  }();
+  return p;
+}
+
 /// One CSV file in the temporary directory, removed at the end of the test.
 struct CsvFile {
   explicit CsvFile(const std::string& text, const std::string& name = "walk.csv") {
     path = (fs::temp_directory_path() /
-            (std::to_string(::testing::UnitTest::GetInstance()->random_seed()) + "_" +
-             ::testing::UnitTest::GetInstance()->current_test_info()->name() + "_" + name))
+            (unique_prefix() + ::testing::UnitTest::GetInstance()->current_test_info()->name() +
+             "_" + name))
                .string();
     std::ofstream(path, std::ios::binary) << text;
   }
@@ -229,6 +239,22 @@ TEST(GenericCsv, WholeFileErrors) {
   ReadOptions o;
   o.format = RecordingFormat::csv;
   EXPECT_THROW((void)read_recording(f.path, o), InputError);  // csv needs a map
+}
+
+TEST(GenericCsv, MetaJsonBesideTheFileGivesWhatTheFormatDoesNotSay) {
+  const CsvFile f("t,x,y,z\n0,1,2,3\n0.01,1,2,3\n");
+  const CsvFile meta(R"({"dataset": "mine", "placement": "pocket", "date": 2024.5,
+                        "location": {"lat": 45.2, "lon": 5.8, "alt_m": 200}})",
+                     "walk.csv.meta.json");
+  ASSERT_EQ(meta.path, f.path + ".meta.json");
+  const Read r = read(f.path, "t=t,ax=x,ay=y,az=z");
+  EXPECT_EQ(r.trace.meta.dataset, "mine");
+  EXPECT_EQ(r.trace.meta.placement, Placement::pocket);
+  ASSERT_TRUE(r.trace.meta.date_year);
+  EXPECT_DOUBLE_EQ(*r.trace.meta.date_year, 2024.5);
+  ASSERT_TRUE(r.trace.meta.location);
+  EXPECT_TRUE(mentions(r.report.notes, "walk.csv.meta.json (walkcompass meta.json beside the recording)"));
+  EXPECT_EQ(r.trace.meta.trace, fs::path(f.path).stem().string());  // not set by meta.json: the reader's
 }
 
 }  // namespace
