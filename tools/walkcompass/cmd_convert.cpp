@@ -31,7 +31,9 @@ void register_convert(CLI::App& app) {
     std::string columns;
   };
   auto args = std::make_shared<Args>();
-  cmd->add_option("PATH", args->path, "the recording (a directory or a file)")->required();
+  cmd->add_option("PATH", args->path,
+                  "the recording (a directory or a file; any CSV file with --columns)")
+      ->required();
   cmd->add_option("-o,--output", args->output, "the trace directory to write")->required();
   add_strict_option(*cmd, args->strict);
   add_columns_option(*cmd, args->columns);

@@ -288,7 +288,9 @@ void register_info(CLI::App& app) {
     std::string columns;
   };
   auto args = std::make_shared<Args>();
-  cmd->add_option("PATH", args->path, "recording: a directory or a file")->required();
+  cmd->add_option("PATH", args->path,
+                  "recording: a directory or a file (any CSV file with --columns)")
+      ->required();
   std::string names = "auto";
   for (const auto f : io::recording_formats())
     if (f != io::RecordingFormat::csv) names += "|" + std::string(io::to_string(f));
