@@ -108,3 +108,141 @@ add_test(NAME cli.run_smooth COMMAND sh -c
   ${WC} ${SAMPLE} ${CMAKE_CURRENT_BINARY_DIR}/run_smooth.csv)
 set_tests_properties(cli.run_smooth PROPERTIES LABELS cli PASS_REGULAR_EXPRESSION
   "same steps and local\nheadings filled\nsaid on stderr")
+
+# One test per "CASE|ARGS|REGEX" item: `walkcompass ARGS`, its stderr (stdout thrown away) and
+# then "exit=STATUS" must match REGEX; named cli.PREFIX_CASE, needing the fixture FIXTURE.
+function(wc_stderr_cases prefix fixture)
+  foreach(case IN LISTS ARGN)
+    string(REPLACE "|" ";" parts "${case}")
+    list(GET parts 0 name)
+    list(GET parts 1 args)
+    list(GET parts 2 regex)
+    add_test(NAME cli.${prefix}_${name} COMMAND sh -c "\"$0\" ${args} 2>&1 >/dev/null; echo \"exit=$?\"" ${WC})
+    set_tests_properties(cli.${prefix}_${name} PROPERTIES LABELS cli FIXTURES_REQUIRED ${fixture}
+      PASS_REGULAR_EXPRESSION "${regex}")
+  endforeach()
+endfunction()
+
+# ---- bad input (docs/bad-input.md): one test per row of its matrix --------------------------
+# The cases are written by tests/cli/make_bad_inputs.sh from the committed sample (see there for
+# what each folder holds and at which lines).
+set(BAD ${CMAKE_CURRENT_BINARY_DIR}/bad_inputs)
+add_test(NAME cli.bad_inputs_setup COMMAND sh ${CMAKE_CURRENT_SOURCE_DIR}/cli/make_bad_inputs.sh
+  ${SAMPLE} ${BAD} ${FORMATS}/ms-ilc/5dda333c9191710006b5732a.txt)
+set_tests_properties(cli.bad_inputs_setup PROPERTIES LABELS cli FIXTURES_SETUP bad_inputs)
+# "CASE|ARGS|REGEX" (wc_stderr_cases).
+set(WC_BAD_CASES
+  "rows_counted|run ${BAD}/rows -o ${BAD}/rows.csv|accelerometer: read 3000, used 2992, rejected 8.*2 x non-finite value, lines 5, 9: non-finite value 'NaN' in column 'y'.*3 x wrong field count, lines 12, 20, 25: expected 4 fields \\(t,x,y,z\\), found 5 \\(decimal commas\\? numbers need a decimal point\\).*1 x duplicated timestamp, line 30: .*\\(the first is kept\\).*1 x time goes backwards, line 40: .*1 x truncated last line, line 3001: .*\\(last line, no line end: truncated\\?\\).*exit=0"
+  "rows_strict|run ${BAD}/rows --strict -o ${BAD}/rows_strict.csv|error: [^\n]*rows/accelerometer.csv:5: non-finite value 'NaN' in column 'y'.*exit=2"
+  "empty|run ${BAD}/empty|error: [^\n]*empty/accelerometer.csv: empty file.*exit=2"
+  "header_only|run ${BAD}/header_only|accelerometer.csv: no data rows \\(header only\\).*exit=2"
+  "bom_crlf|run ${BAD}/bom_crlf -o ${BAD}/bom.csv|accelerometer: read 1999, used 1999, rejected 0.*exit=0"
+  "gap_reset|run ${BAD}/gap -o ${BAD}/gap.csv|accelerometer gap of 3.006[0-9]* s before t = 53.00[0-9]* s: estimator state reset.*warning: accelerometer: 1 gap longer than 1 s.*1 reset\\(s\\) by a sensor gap.*exit=0"
+  "rate_change|run ${BAD}/rate -o ${BAD}/rate.csv|warning: accelerometer: sampling rate changes 1 time [^\n]*: 198.6 Hz -> 104.2 Hz after t = 59.9[0-9]* s.*[1-9][0-9]* heel strikes.*exit=0"
+  "clock_jump|run ${BAD}/clock_jump -o ${BAD}/clock_jump.csv|accelerometer: read 23683, used 23484, rejected 199.*199 x time goes backwards, lines 11918, .*warning: accelerometer: clock jumps back by 29.99[0-9]* s at [^\n]*clock_jump/accelerometer.csv:11918 .*exit=0"
+  "saturation|run ${SAMPLE} -o ${BAD}/sample.csv|warning: accelerometer y saturated: 45 samples at 19.5531 m/s\\^2 in 26 runs \\(longest 3\\): the sensor clips there.*exit=0"
+  "still|run ${BAD}/still -o ${BAD}/still.csv|0 heel strikes.*no steps found.*exit=0"
+  "no_gyro|run ${BAD}/no_gyro -o ${BAD}/no_gyro.csv|has no gyroscope: degraded mode.*[1-9][0-9]* heel strikes, [1-9][0-9]* with a walking direction.*exit=0"
+  "no_mag|run ${BAD}/no_mag -o ${BAD}/no_mag.csv|has no magnetometer: local walking direction only.*[1-9][0-9]* heel strikes, [1-9][0-9]* with a walking direction.*exit=0"
+  "raw_rows|run ${BAD}/raw/ilc.txt -o ${BAD}/raw.csv|ms-ilc recording.*accelerometer: read 49, used 47, rejected 2.*1 x non-finite value, line 29: non-finite value 'NaN' in column 4 \\(y\\).*1 x malformed number, line 43: malformed number '1.2.3' in column 3 \\(x\\).*exit=0"
+  "raw_strict|run ${BAD}/raw/ilc.txt --strict|error: [^\n]*raw/ilc.txt:29: non-finite value 'NaN' in column 4 \\(y\\).*exit=2"
+  "info_counts|info ${BAD}/rows|rows: accelerometer: read 3000, used 2992, rejected 8.*exit=0"
+  "info_strict|info --strict ${BAD}/rows|rows/accelerometer.csv:5: non-finite.*exit=2"
+  "eval_counts|eval ${BAD}/rows ${SAMPLE}|walkcompass eval: [^\n]*rows: accelerometer: read 3000, used 2992, rejected 8.*input, all recordings: accelerometer: read 26683, used 26675, rejected 8.*2 evaluated, 0 failed.*exit=0"
+  "eval_strict|eval --strict ${BAD}/rows ${SAMPLE}|cannot read trace: [^\n]*rows/accelerometer.csv:5: non-finite.*1 evaluated, 1 failed.*exit=1")
+wc_stderr_cases(bad bad_inputs ${WC_BAD_CASES})
+# What the output CSV (stdout) holds in these cases (tests/cli/check_steps.sh): "CASE|TRACE|CHECK|REGEX".
+set(WC_BAD_OUTPUT
+  "still_header_only|${BAD}/still|header_only|^1 line\\(s\\)\ncheck header_only passed"
+  "no_gyro_flag_2|${BAD}/no_gyro|flag2|steps flagged 2\ncheck flag2 passed"
+  "no_mag_no_heading|${BAD}/no_mag|no_heading|, 0 with a heading\ncheck no_heading passed"
+  "gap_flag_4|${BAD}/gap|flag4|^1 step\\(s\\) flagged 4, the last at t = 53\\.[0-9]+\ncheck flag4 passed")
+foreach(case IN LISTS WC_BAD_OUTPUT)
+  string(REPLACE "|" ";" parts "${case}")
+  list(GET parts 0 name)
+  list(GET parts 1 trace)
+  list(GET parts 2 check)
+  list(GET parts 3 regex)
+  add_test(NAME cli.bad_${name} COMMAND sh ${CMAKE_CURRENT_SOURCE_DIR}/cli/check_steps.sh ${WC} ${trace} ${check})
+  set_tests_properties(cli.bad_${name} PROPERTIES LABELS cli FIXTURES_REQUIRED bad_inputs
+    PASS_REGULAR_EXPRESSION "${regex}")
+endforeach()
+# eval --drop-sensor: the table says what was dropped, and dropping the gyroscope changes it.
+add_test(NAME cli.eval_drop_gyroscope COMMAND sh -c
+  "a=$(\"$0\" eval \"$1\" 2>/dev/null) && b=$(\"$0\" eval \"$1\" --drop-sensor gyroscope 2>/dev/null) && echo \"$b\" | head -1 && [ \"$a\" != \"$b\" ] && echo differs" ${WC} ${SAMPLE})
+set_tests_properties(cli.eval_drop_gyroscope PROPERTIES LABELS cli
+  PASS_REGULAR_EXPRESSION "gyroscope dropped\\).*differs")
+
+# ---- any CSV file with --columns (docs/formats.md, "Any CSV file") -----------------------------
+# The committed sample written as one wide CSV file (tests/cli/make_wide_csv.sh: time in ms, one
+# axis negated, sensors interleaved with empty cells; and a ';' + decimal-comma copy) reads back
+# to exactly the same step CSV as the sample itself.
+set(WIDE ${CMAKE_CURRENT_BINARY_DIR}/wide_csv)
+set(WIDE_MAP "t=time_ms:ms,ax=acc_x,ay=-acc_y_neg,az=acc_z,gx=gyr_x,gy=gyr_y,gz=gyr_z,mx=mag_x,my=mag_y,mz=mag_z")
+add_test(NAME cli.columns_setup COMMAND sh ${CMAKE_CURRENT_SOURCE_DIR}/cli/make_wide_csv.sh ${SAMPLE} ${WIDE})
+set_tests_properties(cli.columns_setup PROPERTIES LABELS cli FIXTURES_SETUP wide_csv)
+foreach(f walk walk_semicolon)
+  add_test(NAME cli.columns_same_as_native_${f} COMMAND sh -c
+    "\"$0\" run \"$1\" 2>/dev/null > \"$3.native\" && \"$0\" run \"$2\" --columns \"$4\" 2>/dev/null > \"$3.csv\" && [ -s \"$3.csv\" ] && cmp \"$3.native\" \"$3.csv\" && echo identical"
+    ${WC} ${SAMPLE} ${WIDE}/${f}.csv ${WIDE}/${f}_steps ${WIDE_MAP})
+  set_tests_properties(cli.columns_same_as_native_${f} PROPERTIES LABELS cli FIXTURES_REQUIRED wide_csv
+    PASS_REGULAR_EXPRESSION "identical")
+endforeach()
+# "CASE|ARGS|REGEX" (wc_stderr_cases).
+set(WC_COLUMNS_CASES
+  "run_report|run ${WIDE}/walk.csv --columns ${WIDE_MAP} -o ${WIDE}/run.csv|csv recording.*ay = -'acc_y_neg': sign flipped.*not used: columns not in --columns: 'label'.*accelerometer: read 23683, used 23683, rejected 0.*gyroscope: read 23625, used 23625.*magnetometer: read 5903, used 5903.*exit=0"
+  "missing_axes|run ${WIDE}/walk.csv --columns t=time_ms:ms,ax=acc_x|error: --columns: ax, ay and az are required.*exit=2"
+  "unknown_column|run ${WIDE}/walk.csv --columns t=time:ms,ax=acc_x,ay=acc_y,az=acc_z|error: [^\n]*walk.csv:1: t=time: no column 'time' in the header \\(its columns: 'time_ms', 'acc_x'.*exit=2"
+  "unknown_unit|run ${WIDE}/walk.csv --columns t=time_ms:hours,ax=acc_x,ay=acc_y_neg,az=acc_z|error: --columns: [^\n]*unknown unit 'hours' for t \\(s, ms, us, ns\\).*exit=2")
+wc_stderr_cases(columns wide_csv ${WC_COLUMNS_CASES})
+add_test(NAME cli.columns_info COMMAND ${WC} info ${WIDE}/walk_semicolon.csv --columns ${WIDE_MAP})
+set_tests_properties(cli.columns_info PROPERTIES LABELS cli FIXTURES_REQUIRED wide_csv
+  PASS_REGULAR_EXPRESSION "format: +csv \\(--columns t=time_ms:ms,.*clock: +column 'time_ms' in ms, minus the first row's.*accelerometer +23683 samples.*200\\.0 Hz.*semicolons: numbers read with a decimal point or a decimal comma")
+add_test(NAME cli.columns_help COMMAND ${WC} run --help)
+set_tests_properties(cli.columns_help PROPERTIES LABELS cli
+  PASS_REGULAR_EXPRESSION "--columns.*KEY=COLUMN\\[:UNIT\\].*--columns t=timestamp_ms:ms,ax=acc_x:g")
+
+# ---- walkcompass convert PATH -o DIR ---------------------------------------------------------
+# Bad rows are counted as by run; with --strict nothing is written; the recording itself is
+# refused as DIR; meta.json keeps where the trace came from.
+set(WC_CONVERT_CASES
+  "counts|convert ${BAD}/rows -o ${BAD}/rows_converted|written as [^\n]*rows_converted \\(walkcompass trace format v1\\).*accelerometer: read 3000, used 2992, rejected 8.*exit=0"
+  "strict|convert --strict ${BAD}/rows -o ${BAD}/rows_strict_converted|error: [^\n]*rows/accelerometer.csv:5: non-finite value 'NaN' in column 'y'.*exit=2"
+  "onto_itself|convert ${BAD}/no_mag -o ${BAD}/no_mag|error: [^\n]*no_mag: is the recording itself: write the trace elsewhere.*exit=2")
+wc_stderr_cases(convert bad_inputs ${WC_CONVERT_CASES})
+add_test(NAME cli.convert_strict_writes_nothing COMMAND sh -c
+  "rm -rf \"$1\"; \"$0\" convert --strict \"$2\" -o \"$1\" 2>/dev/null; test -e \"$1\" || echo nothing written"
+  ${WC} ${BAD}/rows_strict_nothing ${BAD}/rows)
+set_tests_properties(cli.convert_strict_writes_nothing PROPERTIES LABELS cli FIXTURES_REQUIRED bad_inputs
+  PASS_REGULAR_EXPRESSION "nothing written")
+# A raw MS ILC file: the trace has every stream, the truth from the waypoints, and its meta.json
+# says where it came from; `info` reads it as a walkcompass trace.
+add_test(NAME cli.convert_ms_ilc COMMAND sh -c
+  "rm -rf \"$2\"; \"$0\" convert \"$1\" -o \"$2\" 2>/dev/null && ls \"$2\" | tr '\\n' ' ' && grep -o 'walkcompass convert from ms-ilc recording [^;]*' \"$2/meta.json\" && \"$0\" info \"$2\" 2>/dev/null | grep -E '^(format|truth):'"
+  ${WC} ${FORMATS}/ms-ilc/5dda333c9191710006b5732a.txt ${CMAKE_CURRENT_BINARY_DIR}/convert_ms_ilc)
+set_tests_properties(cli.convert_ms_ilc PROPERTIES LABELS cli PASS_REGULAR_EXPRESSION
+  "accelerometer.csv gyroscope.csv magnetometer.csv meta.json truth.csv walkcompass convert from ms-ilc recording 5dda333c9191710006b5732a.txt.*format: +walkcompass \\(detected\\).*truth: +yes, [0-9]+ rows")
+# Any CSV file through --columns, converted, runs to the sample's output byte for byte.
+add_test(NAME cli.convert_columns_round_trip COMMAND sh -c
+  "rm -rf \"$2\"; \"$0\" convert \"$1\" --columns \"$3\" -o \"$2\" 2>/dev/null && \"$0\" run \"$2\" 2>/dev/null > \"$2.steps\" && \"$0\" run \"$4\" 2>/dev/null | cmp - \"$2.steps\" && echo identical"
+  ${WC} ${WIDE}/walk.csv ${WIDE}/walk_converted ${WIDE_MAP} ${SAMPLE})
+set_tests_properties(cli.convert_columns_round_trip PROPERTIES LABELS cli FIXTURES_REQUIRED wide_csv
+  PASS_REGULAR_EXPRESSION "identical")
+
+# ---- walkcompass convert: a raw recording and the trace converted from it evaluate the same ----
+# (tests/cli/convert_eval_same.sh; the raw readers against the corpus's own traces are the real
+# tests RawReadersEqualNative.*, tests/real/raw_readers_real_test.cpp.)
+set(EVAL_RVN ${CMAKE_CURRENT_SOURCE_DIR}/cli/convert_eval_same.sh)
+add_test(NAME cli.convert_eval_same_fixture COMMAND sh ${EVAL_RVN} ${WC}
+  ${FORMATS}/ms-ilc/5dda333c9191710006b5732a.txt ${CMAKE_CURRENT_BINARY_DIR}/rvn_fixture)
+set_tests_properties(cli.convert_eval_same_fixture PROPERTIES LABELS cli
+  PASS_REGULAR_EXPRESSION "same table")
+# The whole MS ILC recording of the shared data, with the corpus trace's meta.json beside it:
+# 17 scored headings. Skipped (exit 77) without the shared data.
+set(SHARED ${PROJECT_SOURCE_DIR}/../shared/data)
+add_test(NAME cli.convert_eval_same_ms_ilc COMMAND sh ${EVAL_RVN} ${WC}
+  ${SHARED}/formats/ms-ilc/5dda333c9191710006b5732a.txt ${CMAKE_CURRENT_BINARY_DIR}/rvn_ms_ilc
+  ${SHARED}/real/ms-ilc/site1_B1_5dda333c9191710006b5732a/meta.json)
+set_tests_properties(cli.convert_eval_same_ms_ilc PROPERTIES LABELS "cli;real" SKIP_RETURN_CODE 77
+  PASS_REGULAR_EXPRESSION "same table.*\\| ms-ilc +\\| palm +\\| dist +\\| complementary +\\| +1 \\| +17 \\|")
+
