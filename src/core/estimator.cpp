@@ -461,7 +461,31 @@ struct Estimator::Impl {
     if (walk.norm() < 1e-9) return;
     walk.normalize();
     global.update_step(e.t, walk, q_at_t);
-    if (auto h = global.heading(e.t, walk, q_at_t, e.local_sigma_deg)) apply_heading(e, *h);
+    auto h = global.heading(e.t, walk, q_at_t, e.local_sigma_deg);
+    if (!h) return;
+    if (!have_gyro) without_gyroscope(*h, walk, q_at_t, e.local_sigma_deg);
+    apply_heading(e, *h);
+  }
+
+  // Degraded mode (no gyroscope): the levelled frame's yaw then turns with the phone instead of
+  // staying put, so a north carried over seconds in it (complementary, fusion, imt) is
+  // meaningless (~85 deg median error on inria: docs/bad-input.md), while the compass, averaged
+  // over 1 s, still holds. The heading falls back to the compass, said by north_source.
+  void without_gyroscope(GlobalHeading& h, const Vec3& walk_level, const Quat& q_at_t,
+                         std::optional<double> local_sigma_deg) const {
+    if (!h.compass_heading_deg) return;
+    const GlobalDirectionSettings& g = settings.global;
+    h.heading_deg = *h.compass_heading_deg;
+    const double sl = local_sigma_deg.value_or(g.local_sigma_deg);
+    h.sigma_deg = std::sqrt(g.compass_sigma_deg * g.compass_sigma_deg + sl * sl);
+    h.source = NorthSource::compass;
+    h.fix_age_s = 0.0;
+    // North at the compass's azimuth: heading = azimuth(walk) - north + declination.
+    const double decl = g.have_declination ? g.declination_deg : 0.0;
+    const double north =
+        std::atan2(walk_level.x(), walk_level.y()) - (h.heading_deg - decl) * kPi / 180.0;
+    h.north_device =
+        (q_at_t.conjugate() * Vec3(std::sin(north), std::cos(north), 0.0)).normalized();
   }
 
   void finish() {

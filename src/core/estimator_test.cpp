@@ -136,6 +136,20 @@ TEST(EstimatorStream, WithoutGyroscopeStillEstimatesAndFlags) {
   ASSERT_GT(events.size(), 100u);
   EXPECT_TRUE(events.back().flags & kStepNoGyroscope);
   EXPECT_TRUE(events.back().local.has_value());
+  // Degraded mode: north from the compass (a gyro-carried north means nothing without a gyro),
+  // whatever --north asked for; the heading is then the compass heading.
+  std::size_t with_heading = 0;
+  for (const auto& e : events) {
+    if (!e.heading_deg) continue;
+    ++with_heading;
+    EXPECT_EQ(e.north_source, "compass");
+    ASSERT_TRUE(e.compass_heading_deg);
+    EXPECT_DOUBLE_EQ(*e.heading_deg, *e.compass_heading_deg);
+    ASSERT_TRUE(e.north_device);
+    EXPECT_NEAR(e.north_device->norm(), 1.0, 1e-9);
+    EXPECT_NEAR(e.north_device->dot(e.gravity_dir), 0.0, 0.05);  // horizontal
+  }
+  EXPECT_GT(with_heading, 100u);
 }
 
 }  // namespace
