@@ -188,6 +188,12 @@ foreach(f walk walk_semicolon)
   set_tests_properties(cli.columns_same_as_native_${f} PROPERTIES LABELS cli FIXTURES_REQUIRED wide_csv
     PASS_REGULAR_EXPRESSION "identical")
 endforeach()
+# batch --columns: both wide CSV files run in parallel, each output the same as the sample's.
+add_test(NAME cli.columns_batch COMMAND sh -c
+  "rm -rf \"$3\"; \"$0\" batch \"$2/walk.csv\" \"$2/walk_semicolon.csv\" -o \"$3\" --columns \"$4\" -q && \"$0\" run \"$1\" 2>/dev/null > \"$3.native\" && cmp \"$3.native\" \"$3/walk.csv\" && cmp \"$3.native\" \"$3/walk_semicolon.csv\" && echo 'both identical'"
+  ${WC} ${SAMPLE} ${WIDE} ${WIDE}/batch_out ${WIDE_MAP})
+set_tests_properties(cli.columns_batch PROPERTIES LABELS cli FIXTURES_REQUIRED wide_csv
+  PASS_REGULAR_EXPRESSION "2 recordings: 2 ok, 0 failed.*both identical")
 # "CASE|ARGS|REGEX" (wc_stderr_cases).
 set(WC_COLUMNS_CASES
   "run_report|run ${WIDE}/walk.csv --columns ${WIDE_MAP} -o ${WIDE}/run.csv|csv recording.*ay = -'acc_y_neg': sign flipped.*not used: columns not in --columns: 'label'.*accelerometer: read 23683, used 23683, rejected 0.*gyroscope: read 23625, used 23625.*magnetometer: read 5903, used 5903.*exit=0"

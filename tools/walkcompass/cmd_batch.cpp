@@ -35,6 +35,7 @@ struct BatchOptions {
   unsigned jobs = 0;
   bool quiet = false;
   bool strict = false;
+  std::string columns;  // --columns: CSV files of that layout
   EstimatorOptions est;
 };
 
@@ -52,7 +53,8 @@ struct Job {
 // The jobs for one command-line input: a recording in another format (one job), a trace
 // directory (one job) or a directory holding trace directories (one job per trace; the output
 // keeps their relative paths).
-void collect(const std::string& input, const std::string& outdir, std::vector<Job>& jobs) {
+void collect(const std::string& input, const std::string& outdir, bool with_columns,
+             std::vector<Job>& jobs) {
   std::error_code ec;
   const fs::path root(input);
   auto name_of = [](const fs::path& p) {
@@ -75,8 +77,11 @@ void collect(const std::string& input, const std::string& outdir, std::vector<Jo
     return;
   }
   const io::RecordingFormat format = io::detect_format(input);
-  if (format != io::RecordingFormat::unknown && format != io::RecordingFormat::walkcompass) {
-    add(input, name_of(root));
+  // With --columns every file named on the command line is a CSV of that layout.
+  if ((with_columns && fs::is_regular_file(root, ec)) ||
+      (format != io::RecordingFormat::unknown && format != io::RecordingFormat::walkcompass)) {
+    // A file's output is named after its stem (walk.txt -> walk.csv).
+    add(input, fs::is_regular_file(root, ec) ? root.stem().string() : name_of(root));
     return;
   }
   std::vector<std::string> traces;
@@ -143,7 +148,7 @@ class Progress {
   bool tty_, quiet_;
 };
 
-void run_job(Job& j, const EstimatorOptions& est, bool strict) {
+void run_job(Job& j, const EstimatorOptions& est, bool strict, const io::ColumnMap* columns) {
   const auto start = std::chrono::steady_clock::now();
   // Written next to its final name and renamed when complete: a failed trace leaves no output.
   const std::string part = j.output + ".part";
@@ -157,7 +162,8 @@ void run_job(Job& j, const EstimatorOptions& est, bool strict) {
       return file;
     };
     io::InputSummary input;
-    j.summary = run_trace(j.path, est, open_output, nullptr, strict, &input);
+    j.summary = run_trace(j.path, est, open_output, nullptr, strict, &input,
+                          fs::is_regular_file(j.path) ? columns : nullptr);
     j.rejected_rows = input.rejected();
     file.close();
     if (!file) throw std::runtime_error("write failed: " + part);
@@ -204,7 +210,8 @@ void print_summary(std::ostream& out, const std::vector<Job>& jobs, double wall,
 void run_batch(const BatchOptions& o) {
   const auto start = std::chrono::steady_clock::now();
   std::vector<Job> jobs;
-  for (const auto& in : o.inputs) collect(in, o.output_dir, jobs);
+  const auto columns = column_map(o.columns);  // a bad map: InputError before any job
+  for (const auto& in : o.inputs) collect(in, o.output_dir, columns.has_value(), jobs);
   // Two recordings must not write the same file.
   std::set<std::string> outputs;
   for (auto& j : jobs)
@@ -220,7 +227,7 @@ void run_batch(const BatchOptions& o) {
     if (!j.error.empty()) progress.done(j);
   parallel_for(runnable.size(), threads, [&](std::size_t k) {
     Job& j = jobs[runnable[k]];
-    run_job(j, o.est, o.strict);
+    run_job(j, o.est, o.strict, columns ? &*columns : nullptr);
     progress.done(j);
   });
 
@@ -254,6 +261,7 @@ void register_batch(CLI::App& app) {
   cmd->add_flag("-q,--quiet", o->quiet, "no progress output (the summary table is still printed)");
   add_estimator_options(*cmd, o->est);
   add_strict_option(*cmd, o->strict);
+  add_columns_option(*cmd, o->columns);
   cmd->callback([o] { run_batch(*o); });
 }
 
