@@ -291,6 +291,7 @@ struct GlobalDirection::Impl {
     }
     if (!have_step || t - last_triplet_t < s.imt_spacing) return;
     last_triplet_t = t;
+    if (imt_clean_fix(t)) return;
     if (recent.full()) recent.pop_front();
     recent.push_back(imt::ImtSample{t, lp, position_at(t)});
     while (recent.size() > 3) recent.pop_front();
@@ -317,6 +318,30 @@ struct GlobalDirection::Impl {
       kf.update(fix->azimuth, R, s.huber_k);
     }
     last_fix_t = t;
+  }
+
+  // The clean-field rule (GlobalDirectionSettings::imt_clean_field_ut): the field equals the
+  // Earth's, so north is where the compass says. Returns whether it made a fix.
+  bool imt_clean_fix(double t) {
+    if (s.imt_clean_field_ut <= 0.0 || s.reference_field_ut <= 0.0) return false;
+    const double h = std::hypot(lp.x(), lp.y());
+    if (h < 1e-6) return false;
+    const double dip = std::atan2(-lp.z(), h) / kDeg;
+    if (std::abs(lp.norm() - s.reference_field_ut) > s.imt_clean_field_ut ||
+        std::abs(dip - s.reference_dip_deg) > s.imt_clean_dip_deg)
+      return false;
+    const double z = azimuth(lp);
+    const double R = s.imt_fix_sigma * s.imt_fix_sigma;
+    ++fixes;
+    record(t, z, R);
+    if (!kf.init) {
+      kalman_start(t, z, std::sqrt(R));
+    } else {
+      kf.predict(t, qa(), qb());
+      kf.update(z, R, s.huber_k);
+    }
+    last_fix_t = t;
+    return true;
   }
 
   void magnetometer(double t, const Vec3& field, const Quat& q) {

@@ -224,8 +224,18 @@ TEST(GlobalDirection, SimulatedCorridorWithDipoles) {
   EXPECT_LE(fix_median[NorthSource::fusion], 4.5);
   // Smoothed offline: the whole walk within the target.
   EXPECT_LE(sm[0].north_only.median, 3.0);
-  // IMT is scored, not required to win (docs/global.md: far worse than the compass).
-  EXPECT_GT(by[NorthSource::imt].north_only.n, 0u);
+  // IMT with the clean-field rule (beside the dipoles it triangulates, elsewhere the field is
+  // the Earth's and the compass is the fix) meets the target at its fixes; the paper's IMT alone
+  // (rule off) does not: with no interference there is nothing to triangulate.
+  EXPECT_LE(fix_median[NorthSource::imt], 3.0);
+  gs.source = NorthSource::imt;
+  gs.imt_clean_field_ut = 0.0;
+  auto paper_imt = events;
+  attach_headings(paper_imt, headings_for(tr, paper_imt, gs));
+  const auto pr = eval::evaluate_trace(tr, paper_imt);
+  const double paper_fix_median = fix_north_median(pr);
+  RecordProperty("imt_paper_fix_north_median_deg", std::to_string(paper_fix_median));
+  EXPECT_GT(paper_fix_median, fix_median[NorthSource::imt]);
   std::ostringstream out;
   eval::print_heading_table(out, {c, f, by[NorthSource::imt]});
   EXPECT_NE(out.str().find("heading, deg"), std::string::npos);
@@ -237,7 +247,8 @@ TEST(GlobalDirection, SimulatedCorridorWithDipoles) {
             << " / " << f.north_only.p90 << " (at fixes " << fix_median[NorthSource::fusion]
             << "), fusion smoothed " << sm[0].north_only.median << " / " << sm[0].north_only.p90
             << ", imt " << by[NorthSource::imt].north_only.median << " (at fixes "
-            << fix_median[NorthSource::imt] << ")\n";
+            << fix_median[NorthSource::imt] << "; the paper's IMT alone " << paper_fix_median
+            << ")\n";
 }
 
 TEST(HeadingEvaluation, ErrorsNorthOnlyAndFixShare) {

@@ -38,6 +38,12 @@ void add_estimator_options(CLI::App& cmd, EstimatorOptions& o) {
                  "section 4.3), compass (raw tilt-compensated magnetometer)")
       ->check(CLI::IsMember({"complementary", "fusion", "imt", "compass"}))
       ->capture_default_str();
+  cmd.add_option("--imt-clean-field", o.imt_clean_field_ut,
+                 "uT; with --north imt: where the field matches the WMM within this (and its\n"
+                 "dip within 2 deg) there is nothing to triangulate and the compass is the fix\n"
+                 "(beyond the paper; 0 = the paper's IMT alone; docs/global.md)")
+      ->check(CLI::NonNegativeNumber)
+      ->capture_default_str();
   cmd.add_flag("--smooth", o.smooth,
                "offline: smooth north forward and backward over the whole recording (a\n"
                "Rauch-Tung-Striebel pass over the readings the --north source accepted), so\n"
@@ -91,6 +97,7 @@ void print_input_summary(std::string_view prefix, const std::string& path,
 EstimatorSettings make_settings(const EstimatorOptions& o, const TraceMeta& meta, bool quiet) {
   EstimatorSettings s;
   if (auto src = north_source_from_string(o.north)) s.global.source = *src;
+  s.global.imt_clean_field_ut = o.imt_clean_field_ut;
   TraceMeta site = meta;
   if (o.lat_deg || o.lon_deg) {
     if (!o.lat_deg || !o.lon_deg) throw std::runtime_error("--lat and --lon go together");

@@ -79,6 +79,14 @@ struct GlobalDirectionSettings {
   double imt_step_deg = 1.0;        ///< deg, candidate spacing
   double imt_fix_sigma = 0.25;      ///< rad, 1-sigma of a fix of confidence 1 (grows 1/sqrt(c))
   double imt_min_confidence = 0.2;  ///< fixes below this are dropped
+  /// Beyond the paper: where the low-passed field matches the reference (WMM magnitude within
+  /// this many µT and dip within imt_clean_dip_deg) there is no interference to triangulate
+  /// (every candidate fits: the pick is arbitrary, docs/global.md "Simulated corridor"), so
+  /// the compass azimuth itself is the fix, with confidence 1. 0 disables: the paper's IMT alone
+  /// (on the simulated corridor the rule brings IMT's fixes from 13.7 to 2.3 deg; on the corpus
+  /// it helps or is neutral nearly everywhere: docs/global.md "IMT's clean-field rule").
+  double imt_clean_field_ut = 2.0;
+  double imt_clean_dip_deg = 2.0;  ///< deg
   double fix_max_age = 2.0;         ///< s, a magnetic update at most this old counts as a fix
 };
 
