@@ -14,6 +14,26 @@ option(WALKCOMPASS_BUILD_TESTS "Build the tests" ON)
 option(WALKCOMPASS_BUILD_TOOL "Build the walkcompass command" ON)
 option(WALKCOMPASS_BUILD_BENCH "Build the benchmarks (Google Benchmark)" ON)
 
+option(WALKCOMPASS_SANITIZE "Build everything with AddressSanitizer + UndefinedBehaviorSanitizer" OFF)
+option(WALKCOMPASS_FUZZ "Build the libFuzzer targets in fuzz/ (clang only; implies the sanitizers)" OFF)
+
+# ---- sanitizers and fuzzing (docs/fuzzing.md) ------------------------------------------------
+# Set before any target so that the library, the tool, the tests and the fuzz targets all get
+# them. -fno-sanitize-recover=all: the first UBSan report aborts (a failing test, not a log line).
+if(WALKCOMPASS_SANITIZE OR WALKCOMPASS_FUZZ)
+  add_compile_options(-fsanitize=address,undefined -fno-sanitize-recover=all
+                      -fno-omit-frame-pointer -g)
+  add_link_options(-fsanitize=address,undefined)
+endif()
+if(WALKCOMPASS_FUZZ)
+  if(NOT CMAKE_CXX_COMPILER_ID STREQUAL "Clang")
+    message(FATAL_ERROR "WALKCOMPASS_FUZZ needs clang (libFuzzer): configure with "
+                        "-DCMAKE_CXX_COMPILER=clang++ -DCMAKE_C_COMPILER=clang")
+  endif()
+  # Coverage instrumentation everywhere; the fuzz targets link libFuzzer's main (fuzz/).
+  add_compile_options(-fsanitize=fuzzer-no-link)
+endif()
+
 include(GNUInstallDirs)
 find_package(Eigen3 3.3 REQUIRED NO_MODULE)
 
@@ -82,6 +102,11 @@ if(WALKCOMPASS_BUILD_TESTS)
   if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/tests/c_api/CMakeLists.txt)
     add_subdirectory(tests/c_api)
   endif()
+endif()
+
+# ---- fuzz targets ---------------------------------------------------------------------------
+if(WALKCOMPASS_FUZZ)
+  add_subdirectory(fuzz)
 endif()
 
 # ---- benchmarks -----------------------------------------------------------------------------

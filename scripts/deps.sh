@@ -1,7 +1,9 @@
 #!/usr/bin/env bash
-# Installs the Debian packages walkcompass builds with (root or sudo). Does nothing when present.
+# Installs the Debian packages walkcompass builds and fuzzes with (root or sudo). Does nothing when present.
 set -euo pipefail
-pkgs=(build-essential cmake libeigen3-dev libcli11-dev nlohmann-json3-dev libgtest-dev libbenchmark-dev)
+# clang + libclang-rt-14-dev: the libFuzzer targets (libFuzzer, ASan and UBSan runtimes).
+pkgs=(build-essential cmake libeigen3-dev libcli11-dev nlohmann-json3-dev libgtest-dev libbenchmark-dev
+      clang libclang-rt-14-dev)
 missing=()
 for p in "${pkgs[@]}"; do dpkg -s "$p" >/dev/null 2>&1 || missing+=("$p"); done
 if ((${#missing[@]})); then

@@ -119,6 +119,8 @@ TraceMeta parse_meta(const std::string& path) {
   } catch (const nlohmann::json::parse_error& e) {
     const std::size_t line = e.byte > 0 ? line_of_offset(text, e.byte - 1) : 0;
     throw InputError(path, line, std::string("malformed JSON: ") + e.what());
+  } catch (const nlohmann::json::exception& e) {  // e.g. out_of_range: a number beyond double
+    throw InputError(path, 0, std::string("malformed JSON: ") + e.what());
   }
   if (!j.is_object()) throw InputError(path, 0, "malformed meta.json: expected a JSON object");
 

@@ -423,6 +423,18 @@ TEST(Meta, MalformedJsonNamesFileAndLine) {
   EXPECT_THROW((void)io::read_meta(d.str()), InputError);
 }
 
+// Found by fuzz/fuzz_meta: nlohmann's out_of_range (not a parse_error) escaped read_meta.
+TEST(Meta, NumberBeyondDoubleIsAnInputError) {
+  TempDir d;
+  d.write("accelerometer.csv", kAcc);
+  for (const char* json : {R"({"location": {"lat": 1e400, "lon": 5}})", R"({"date": -1e400})"}) {
+    d.write("meta.json", json);
+    const InputError e = read_error(d.str());
+    expect_error(e, d.file("meta.json"), 0, "malformed JSON");
+    EXPECT_THROW((void)io::read_meta(d.str()), InputError);
+  }
+}
+
 TEST(Meta, WrongTypes) {
   TempDir d;
   d.write("accelerometer.csv", kAcc);

@@ -247,6 +247,12 @@ void latlon_to_en(double lat, double lon, double lat0, double lon0, double& east
   east = (lon - lon0) * kDeg * kEarthRadius * std::cos(lat0 * kDeg);
 }
 
+void check_truth_span(const std::string& file, double t_end) {
+  if (!(t_end <= kMaxTruthSpan))
+    throw InputError(file, 0, "the sensor times span " + fmt(t_end) +
+                                  " s, more than a day: a timestamp is wrong (no truth grid made)");
+}
+
 std::vector<TruthRow> truth_from_waypoints(std::vector<Waypoint> points, double t_end,
                                            const SegmentRule& rule) {
   std::stable_sort(points.begin(), points.end(),

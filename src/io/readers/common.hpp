@@ -103,6 +103,11 @@ struct SegmentRule {
   double after_start_s = 2.0;  ///< valid only from this long after the segment's first point...
   double before_end_s = 1.0;   ///< ...to this long before its last (the walker turns there)
 };
+/// Longest recording (s, sensor times) truth_from_waypoints makes a grid for: a day, 864,000 rows.
+inline constexpr double kMaxTruthSpan = 86400.0;
+/// Throws InputError(file, 0, ...) when the sensor times run past kMaxTruthSpan (a wrong
+/// timestamp: its 10 Hz truth grid would not fit in memory).
+void check_truth_span(const std::string& file, double t_end);
 /// truth.csv rows on a 10 Hz grid t = 0, 0.1, ... <= t_end: walk_heading_deg = bearing of the
 /// segment between consecutive waypoints (sorted by time), valid by `rule`; before the first
 /// and after the last waypoint the nearest segment's heading is a filler with valid = 0.

@@ -122,6 +122,7 @@ Trace read_ipin(const std::string& file, ReadReport& report, const RowPolicy& ro
     rule.min_speed_mps = 0.5;
     rule.after_start_s = 1.0;
     rule.before_end_s = 1.0;
+    check_truth_span(file, last_sensor_time(trace));
     trace.truth = truth_from_waypoints(points, last_sensor_time(trace), rule);
     trace.has_truth = !trace.truth.empty();
     trace.meta.truth_kind = "landmarks";

@@ -93,7 +93,8 @@ Trace read_ms_ilc(const std::string& file, ReadReport& report, const RowPolicy& 
     throw InputError(file, 0, "no TYPE_ACCELEROMETER, TYPE_GYROSCOPE or TYPE_MAGNETIC_FIELD lines");
   }
   for (const auto& s : raw) {
-    const double t = static_cast<double>(s.ms - start_ms) / 1000.0;
+    // in double: exact for any real unix ms, and no int64 overflow for absurd ones
+    const double t = (static_cast<double>(s.ms) - static_cast<double>(start_ms)) / 1000.0;
     auto& dst = s.kind == SensorKind::accelerometer ? trace.accelerometer
                 : s.kind == SensorKind::gyroscope   ? trace.gyroscope
                                                     : trace.magnetometer;
@@ -114,7 +115,8 @@ Trace read_ms_ilc(const std::string& file, ReadReport& report, const RowPolicy& 
   if (waypoints.size() >= 2) {
     std::vector<Waypoint> points;
     for (const auto& w : waypoints)
-      points.push_back({static_cast<double>(w.ms - start_ms) / 1000.0, w.x, w.y, false});
+      points.push_back({(static_cast<double>(w.ms) - static_cast<double>(start_ms)) / 1000.0, w.x, w.y, false});
+    check_truth_span(file, last_sensor_time(trace));
     trace.truth = truth_from_waypoints(points, last_sensor_time(trace), SegmentRule{});
     trace.has_truth = !trace.truth.empty();
     trace.meta.truth_kind = "waypoints";

@@ -252,7 +252,37 @@ TEST(MsIlcReader, MalformedLine) {
   EXPECT_NE(err.find(":3: malformed"), std::string::npos) << err;
 }
 
+// Found by fuzz/fuzz_ms_ilc: times far apart made the 10 Hz truth grid exhaust memory, and
+// unix_ms - start overflowed int64 (undefined; the sanitizer build aborts).
+TEST(MsIlcReader, TimesFarApartAreAnErrorNotAHugeTruthGrid) {
+  TempDir d;
+  write(d.file("t.txt"),
+        "1000\tTYPE_ACCELEROMETER\t1\t2\t3\t3\n"
+        "1000000000000\tTYPE_ACCELEROMETER\t1\t2\t3\t3\n"
+        "1000\tTYPE_WAYPOINT\t0\t0\n2000\tTYPE_WAYPOINT\t5\t5\n");
+  EXPECT_NE(read_error(d.file("t.txt")).find("more than a day"), std::string::npos);
+  EXPECT_THROW((void)read_recording(d.file("t.txt")), InputError);  // not a bad row: refused
+  write(d.file("u.txt"),
+        "-9223372036854775807\tTYPE_ACCELEROMETER\t1\t2\t3\t3\n"
+        "9223372036854775807\tTYPE_ACCELEROMETER\t1\t2\t3\t3\n");
+  const Trace t = read_recording(d.file("u.txt"));  // absurd, but one can look at it
+  ASSERT_EQ(t.accelerometer.size(), 2u);
+  EXPECT_GT(t.accelerometer[1].t, 1e16);
+}
+
 // ---- IPIN (no licence: synthetic file in its exact format) ------------------------------------
+
+// Found alongside MsIlcReader.TimesFarApart...: the same truth grid from POSI landmarks.
+TEST(IpinReader, SensorTimesSpanningYearsAreAnError) {
+  TempDir d;
+  write(d.file("log.txt"),
+        "POSI;0.5;1;49.46;11.11;-2;100\nPOSI;20.5;2;49.4602;11.11;-2;100\n"
+        "ACCE;0.0;0.0;0.1;0.2;9.8;3\nACCE;1000000000.0;1000000000.0;0.1;0.2;9.8;3\n");
+  EXPECT_NE(read_error(d.file("log.txt")).find("more than a day"), std::string::npos)
+      << read_error(d.file("log.txt"));
+  // not a bad row but a recording that cannot be right: tolerant reading refuses it too
+  EXPECT_THROW((void)read_recording(d.file("log.txt")), InputError);
+}
 
 TEST(IpinReader, SyntheticLogfile) {
   TempDir d;
@@ -511,6 +541,24 @@ TEST(SensorLoggerReader, AccelerometerWithoutGravityAloneIsRefused) {
   write(d.file("Metadata.csv"), sl_metadata("android"));
   write(d.file("Accelerometer.csv"), sl_axis(k, 1, 1.0, 0.0));
   EXPECT_NE(read_error(d.str()).find("without gravity"), std::string::npos);
+}
+
+// Found by fuzz/fuzz_sensor_logger: a float time beyond int64 was cast (undefined), and times
+// at the ends of int64 overflowed the subtraction of the first time.
+TEST(SensorLoggerReader, TimesOutsideInt64AreAnErrorAndExtremesDoNotOverflow) {
+  TempDir d;
+  write(d.file("Metadata.csv"), sl_metadata("android"));
+  write(d.file("TotalAcceleration.csv"), "time,seconds_elapsed,z,y,x\n1.7e19,0,9.8,0,0\n");
+  EXPECT_NE(read_error(d.str()).find("out of range"), std::string::npos) << read_error(d.str());
+  write(d.file("TotalAcceleration.csv"),
+        "time,seconds_elapsed,z,y,x\n-9223372036854775807,0,9.8,0,0\n9223372036854775807,1,9.8,0,0\n");
+  write(d.file("Gyroscope.csv"), "time,seconds_elapsed,z,y,x\n-9223372036854775808,0,0,0,0\n");
+  try {
+    const Trace t = read_recording(d.str());
+    ASSERT_EQ(t.accelerometer.size(), 2u);
+    EXPECT_GT(t.accelerometer[1].t - t.accelerometer[0].t, 1e10);
+  } catch (const InputError&) {  // refusing it is fine too; overflowing is not
+  }
 }
 
 // ---- the same walk as converted in the corpus (../shared; skipped when absent) ---------------

@@ -48,7 +48,10 @@ Axis read_axis_file(const std::string& path, ReadReport& report, const RowPolicy
     try {
       double d = 0.0;
       if (detail::parse_double(t, d) && t.find_first_of(".eE") != std::string_view::npos) {
-        ns = static_cast<std::int64_t>(d);  // written as a float: keep what it says
+        // written as a float: keep what it says (outside int64 the cast would be undefined)
+        if (!(d > -9.2e18 && d < 9.2e18))
+          r.fail_row("number out of range", "column 'time' out of range: '" + std::string(t) + "'");
+        ns = static_cast<std::int64_t>(d);
       } else {
         try {
           ns = num.integer(t, "column 'time'");
@@ -69,11 +72,17 @@ Axis read_axis_file(const std::string& path, ReadReport& report, const RowPolicy
   return a;
 }
 
+/// a - b without the overflow of int64 subtraction (exact whenever the difference is below 2^53).
+double ns_diff(std::int64_t a, std::int64_t b) {
+  const auto ua = static_cast<std::uint64_t>(a), ub = static_cast<std::uint64_t>(b);
+  return a >= b ? static_cast<double>(ua - ub) : -static_cast<double>(ub - ua);
+}
+
 std::vector<SensorSample> to_samples(const Axis& a, SensorKind kind, std::int64_t t0, double sign) {
   std::vector<SensorSample> out;
   out.reserve(a.ns.size());
   for (std::size_t i = 0; i < a.ns.size(); ++i)
-    out.push_back({kind, static_cast<double>(a.ns[i] - t0) * 1e-9, a.v[i] * sign});
+    out.push_back({kind, ns_diff(a.ns[i], t0) * 1e-9, a.v[i] * sign});
   return out;
 }
 

@@ -1,0 +1,8 @@
+// libFuzzer target: the inria_android reader (docs/fuzzing.md). Input: mask byte + '\0'-separated files
+// (fuzz_files.hpp), in this order (scripts/fuzz_seeds.sh packs the seeds the same way).
+#include "fuzz_recording.hpp"
+
+extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size) {
+  using walkcompass::io::RecordingFormat;
+  return walkcompass::fuzz::fuzz_dir_format({"accelerometer.txt", "gyroscope-calibrated.txt", "gyroscope.txt", "magnetometer-calibrated.txt", "magnetometer.txt", "record.properties", "timeAlignment.txt"}, RecordingFormat::inria_android, data, size);
+}
