@@ -9,6 +9,7 @@
 #include <fstream>
 #include <iterator>
 #include <numbers>
+#include <optional>
 #include <system_error>
 
 #include "../csv.hpp"
@@ -230,10 +231,12 @@ Vec3 interpolate(const std::vector<SensorSample>& v, double t, std::size_t& hint
   return (1.0 - w) * a.v + w * b.v;
 }
 
-double decimal_year(double unix_s) {
+std::optional<double> decimal_year(double unix_s) {
+  // years 1900 to 9999: beyond, the time is wrong (and far beyond, its cast to time_t undefined)
+  if (!(unix_s >= kMinDateUnixS && unix_s < kMaxDateUnixS)) return std::nullopt;
   const auto secs = static_cast<std::time_t>(std::floor(unix_s));
   std::tm tm{};
-  gmtime_r(&secs, &tm);
+  if (gmtime_r(&secs, &tm) == nullptr) return std::nullopt;
   const int year = tm.tm_year + 1900;
   const auto days_in = [](int y) { return (y % 4 == 0 && (y % 100 != 0 || y % 400 == 0)) ? 366 : 365; };
   const double day = tm.tm_yday + (tm.tm_hour * 3600.0 + tm.tm_min * 60.0 + tm.tm_sec) / 86400.0;

@@ -3,6 +3,7 @@
 
 #include <cstddef>
 #include <cstdint>
+#include <optional>
 #include <string>
 #include <string_view>
 #include <vector>
@@ -86,8 +87,12 @@ void shift_time(Trace& trace, double t0);
 [[nodiscard]] double last_sensor_time(const Trace& trace);
 /// Linear interpolation of a sorted sample series at t (clamped at the ends); v non-empty.
 [[nodiscard]] Vec3 interpolate(const std::vector<SensorSample>& v, double t, std::size_t& hint);
-/// Decimal year of a Unix time in seconds (UTC).
-[[nodiscard]] double decimal_year(double unix_s);
+/// Unix times (s) of 1900-01-01 and 10000-01-01 (UTC): the dates decimal_year accepts.
+inline constexpr double kMinDateUnixS = -2208988800.0;
+inline constexpr double kMaxDateUnixS = 253402300800.0;
+/// Decimal year of a Unix time in seconds (UTC); nullopt outside [kMinDateUnixS, kMaxDateUnixS)
+/// or NaN (a wrong time: no date rather than a made-up one).
+[[nodiscard]] std::optional<double> decimal_year(double unix_s);
 
 /// A reference position of the walker on a local horizontal map.
 struct Waypoint {

@@ -270,6 +270,23 @@ TEST(MsIlcReader, TimesFarApartAreAnErrorNotAHugeTruthGrid) {
   EXPECT_GT(t.accelerometer[1].t, 1e16);
 }
 
+// Found by fuzz/fuzz_ms_ilc: a startTime far beyond any date was cast to time_t (undefined; the
+// sanitizer build aborts). A date outside the years 1900-9999 is no date.
+TEST(MsIlcReader, StartTimeBeyondAnyDateGivesNoDate) {
+  TempDir d;
+  const std::string body = "1000\tTYPE_ACCELEROMETER\t1\t2\t3\t3\n1020\tTYPE_ACCELEROMETER\t1\t2\t3\t3\n";
+  for (const char* start : {"1.5e105", "-1e300", "2.6e17", "nan"}) {
+    write(d.file("t.txt"), std::string("#\tstartTime:") + start + "\n" + body);
+    const Trace t = read_recording(d.file("t.txt"));
+    EXPECT_FALSE(t.meta.date_year.has_value()) << start;
+    EXPECT_EQ(t.accelerometer.size(), 2u);
+  }
+  write(d.file("t.txt"), "#\tstartTime:1573190000000\n" + body);  // 8 Nov 2019
+  const Trace t = read_recording(d.file("t.txt"));
+  ASSERT_TRUE(t.meta.date_year.has_value());
+  EXPECT_NEAR(*t.meta.date_year, 2019.85, 0.01);
+}
+
 // ---- IPIN (no licence: synthetic file in its exact format) ------------------------------------
 
 // Found alongside MsIlcReader.TimesFarApart...: the same truth grid from POSI landmarks.
