@@ -57,6 +57,9 @@ std::vector<SensorSample> read_columns(const std::string& path, SensorKind kind,
       s.v = Vec3(r.number(f[1], "column 2 (x)"), r.number(f[2], "column 3 (y)"),
                  r.number(f[3], "column 4 (z)")) *
             scale;
+      // a finite number can overflow in the conversion (1e308 g) or the time shift
+      if (!std::isfinite(s.t) || !s.v.allFinite())
+        r.fail("number out of range", "a value is out of range once converted (" + std::string(line) + ")");
     } catch (const detail::RowError& e) {
       log.reject(e, r.unterminated());
       continue;

@@ -287,6 +287,24 @@ TEST(MsIlcReader, StartTimeBeyondAnyDateGivesNoDate) {
   EXPECT_NEAR(*t.meta.date_year, 2019.85, 0.01);
 }
 
+// Found by fuzz/fuzz_inria_ios: 1e308 g is finite but -inf m/s^2 once converted; the row is bad.
+TEST(InriaReader, ValueOverflowingInTheConversionIsABadRow) {
+  TempDir d;
+  const std::string src = kFixtures + "/inria-ios/Guillaume_iPhone5_Dist_Texting";
+  for (const auto& e : fs::directory_iterator(src)) fs::copy_file(e.path(), d.file(e.path().filename().string()));
+  const Trace good = read_recording(d.str());
+  std::ofstream(d.file("accelerometer.txt"), std::ios::app) << "99999.0 0.1 0.1 -0.97e308\n";
+  InputSummary summary;
+  ReadOptions o;
+  o.summary = &summary;
+  const Trace t = read_recording(d.str(), o);
+  EXPECT_EQ(t.accelerometer.size(), good.accelerometer.size());
+  for (const auto& s : t.accelerometer) ASSERT_TRUE(s.v.allFinite());
+  ASSERT_NE(summary.find("accelerometer"), nullptr);
+  EXPECT_EQ(summary.find("accelerometer")->rejected, 1u);
+  EXPECT_NE(read_error(d.str()).find("out of range once converted"), std::string::npos);
+}
+
 // ---- IPIN (no licence: synthetic file in its exact format) ------------------------------------
 
 // Found alongside MsIlcReader.TimesFarApart...: the same truth grid from POSI landmarks.
