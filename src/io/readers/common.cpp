@@ -9,6 +9,7 @@
 #include <fstream>
 #include <iterator>
 #include <numbers>
+#include <optional>
 #include <system_error>
 
 #include "../csv.hpp"
@@ -230,10 +231,12 @@ Vec3 interpolate(const std::vector<SensorSample>& v, double t, std::size_t& hint
   return (1.0 - w) * a.v + w * b.v;
 }
 
-double decimal_year(double unix_s) {
+std::optional<double> decimal_year(double unix_s) {
+  // years 1900 to 9999: beyond, the time is wrong (and far beyond, its cast to time_t undefined)
+  if (!(unix_s >= kMinDateUnixS && unix_s < kMaxDateUnixS)) return std::nullopt;
   const auto secs = static_cast<std::time_t>(std::floor(unix_s));
   std::tm tm{};
-  gmtime_r(&secs, &tm);
+  if (gmtime_r(&secs, &tm) == nullptr) return std::nullopt;
   const int year = tm.tm_year + 1900;
   const auto days_in = [](int y) { return (y % 4 == 0 && (y % 100 != 0 || y % 400 == 0)) ? 366 : 365; };
   const double day = tm.tm_yday + (tm.tm_hour * 3600.0 + tm.tm_min * 60.0 + tm.tm_sec) / 86400.0;
@@ -245,6 +248,12 @@ void latlon_to_en(double lat, double lon, double lat0, double lon0, double& east
   constexpr double kDeg = std::numbers::pi / 180.0;
   north = (lat - lat0) * kDeg * kEarthRadius;
   east = (lon - lon0) * kDeg * kEarthRadius * std::cos(lat0 * kDeg);
+}
+
+void check_truth_span(const std::string& file, double t_end) {
+  if (!(t_end <= kMaxTruthSpan))
+    throw InputError(file, 0, "the sensor times span " + fmt(t_end) +
+                                  " s, more than a day: a timestamp is wrong (no truth grid made)");
 }
 
 std::vector<TruthRow> truth_from_waypoints(std::vector<Waypoint> points, double t_end,

@@ -3,6 +3,7 @@
 
 #include <cstddef>
 #include <cstdint>
+#include <optional>
 #include <string>
 #include <string_view>
 #include <vector>
@@ -86,8 +87,12 @@ void shift_time(Trace& trace, double t0);
 [[nodiscard]] double last_sensor_time(const Trace& trace);
 /// Linear interpolation of a sorted sample series at t (clamped at the ends); v non-empty.
 [[nodiscard]] Vec3 interpolate(const std::vector<SensorSample>& v, double t, std::size_t& hint);
-/// Decimal year of a Unix time in seconds (UTC).
-[[nodiscard]] double decimal_year(double unix_s);
+/// Unix times (s) of 1900-01-01 and 10000-01-01 (UTC): the dates decimal_year accepts.
+inline constexpr double kMinDateUnixS = -2208988800.0;
+inline constexpr double kMaxDateUnixS = 253402300800.0;
+/// Decimal year of a Unix time in seconds (UTC); nullopt outside [kMinDateUnixS, kMaxDateUnixS)
+/// or NaN (a wrong time: no date rather than a made-up one).
+[[nodiscard]] std::optional<double> decimal_year(double unix_s);
 
 /// A reference position of the walker on a local horizontal map.
 struct Waypoint {
@@ -103,6 +108,11 @@ struct SegmentRule {
   double after_start_s = 2.0;  ///< valid only from this long after the segment's first point...
   double before_end_s = 1.0;   ///< ...to this long before its last (the walker turns there)
 };
+/// Longest recording (s, sensor times) truth_from_waypoints makes a grid for: a day, 864,000 rows.
+inline constexpr double kMaxTruthSpan = 86400.0;
+/// Throws InputError(file, 0, ...) when the sensor times run past kMaxTruthSpan (a wrong
+/// timestamp: its 10 Hz truth grid would not fit in memory).
+void check_truth_span(const std::string& file, double t_end);
 /// truth.csv rows on a 10 Hz grid t = 0, 0.1, ... <= t_end: walk_heading_deg = bearing of the
 /// segment between consecutive waypoints (sorted by time), valid by `rule`; before the first
 /// and after the last waypoint the nearest segment's heading is a filler with valid = 0.
