@@ -79,7 +79,10 @@ struct LocalDirectionSettings {
   double paper_half_window = 0.05;   ///< s, half-width of the window around t_x (paper mode)
   int warmup_steps = 2;              ///< steps before the first estimate is output
   double trim_deg = 30.0;  ///< deg, steps further than this from the median are left out of the mean
-  int sign_steps = 3;                ///< steps (either leg) whose majority sets the sign (odd)
+  /// steps (either leg) whose majority sets the sign (odd): 5 follows walking backward within
+  /// 3 steps; against 3 it cut the sign flips on both Inria users in every placement
+  /// (docs/accuracy.md, "Sign vote")
+  int sign_steps = 5;
   /// rad/s: a stride turning faster than this about the vertical gives no estimate of its own
   /// (its output is the median of the previous ones); 45 deg/s as the corpus' validity rule
   double max_turn_rate = 0.785;

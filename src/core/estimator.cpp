@@ -353,7 +353,8 @@ struct Estimator::Impl {
     // apart. The axis: median over the recent steps of the same leg (the phone sits on the same
     // limb at the same phase, so their device-frame directions agree, through turns too) or of
     // both legs (palm). The sign: majority of the last few steps of either leg, so that a real
-    // reversal (walking backward) is followed within two steps while single flips are voted out.
+    // reversal (walking backward) is followed within three steps while up to two flips in a row
+    // are voted out.
     same.clear();
     for (auto it = done.rbegin(); it != done.rend(); ++it) {
       if (it->valid && (rule.both_legs || (it->index % 2) == (p.index % 2)))

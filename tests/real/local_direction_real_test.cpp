@@ -96,12 +96,18 @@ TEST(OxfordSteps, HeelStrikeF1) {
   }
 }
 
-TEST(InriaLocalDirection, PocketMedian) {
+TEST(InriaLocalDirection, PocketMedianAndFlips) {
   WALKCOMPASS_REQUIRE_CORPUS("inria-attitude");
   const auto& run = run_dataset("inria-attitude", true);
   EXPECT_LE(stats(run, "pocket").median, 15.0);
   EXPECT_LE(stats(run, "pocket").median_straight, 8.0);
+  EXPECT_LE(stats(run, "pocket").flip_share, 0.05);  // met since the 5-step sign vote
   EXPECT_LT(stats(run, "pocket").median, stats(run, "pocket", eval::kMethodPca).median);
+}
+
+TEST(InriaLocalDirection, EarStraightRows) {
+  WALKCOMPASS_REQUIRE_CORPUS("inria-attitude");
+  EXPECT_LE(stats(run_dataset("inria-attitude", true), "ear").median_straight, 12.0);
 }
 
 TEST(InriaLocalDirection, PlacementClassifierAgreesWithMeta) {
@@ -153,19 +159,6 @@ TEST(InriaLocalDirectionNotYetMet, PalmMedian) {
   EXPECT_LE(s.flip_share, 0.05);
 }
 
-TEST(InriaLocalDirectionNotYetMet, EarStraightRows) {
-  WALKCOMPASS_REQUIRE_CORPUS("inria-attitude");
-  const auto& s = stats(run_dataset("inria-attitude", true), "ear");
-  target_or_guard("ear_straight_median_deg", s.median_straight, 12.0, 13.5);
-}
-
-TEST(InriaLocalDirectionNotYetMet, PocketFlips) {
-  WALKCOMPASS_REQUIRE_CORPUS("inria-attitude");
-  const auto& s = stats(run_dataset("inria-attitude", true), "pocket");
-  EXPECT_LE(s.median, 15.0);
-  EXPECT_LE(s.median_straight, 8.0);
-  target_or_guard("pocket_flip_share", s.flip_share, 0.05, 0.062);
-}
 
 }  // namespace
 }  // namespace walkcompass
