@@ -117,11 +117,11 @@ struct EstimatorSettings {
   StepDetectorSettings steps;
   LocalDirectionSettings local;
   PlacementSettings placement;
-  /// Global heading (paper section 4.3). The default north source is the gyro + compass
-  /// complementary filter: on the corpus it was the most accurate overall (docs/global.md).
+  /// Global heading (paper section 4.3). The default north source is the drift-tracking gyro +
+  /// compass filter: on the corpus its north was the most accurate (docs/global.md).
   GlobalDirectionSettings global = [] {
     GlobalDirectionSettings g;
-    g.source = NorthSource::complementary;
+    g.source = NorthSource::tracking;
     return g;
   }();
   double history = 5.0;      ///< s, samples kept for the step windows (bounds the memory)

@@ -98,13 +98,14 @@ std::string_view to_string(NorthSource s) noexcept {
     case NorthSource::complementary: return "complementary";
     case NorthSource::fusion: return "fusion";
     case NorthSource::imt: return "imt";
+    case NorthSource::tracking: return "tracking";
   }
   return "fusion";
 }
 
 std::optional<NorthSource> north_source_from_string(std::string_view s) noexcept {
   for (NorthSource n : {NorthSource::compass, NorthSource::complementary, NorthSource::fusion,
-                        NorthSource::imt}) {
+                        NorthSource::imt, NorthSource::tracking}) {
     if (s == to_string(n)) return n;
   }
   return std::nullopt;
@@ -122,6 +123,8 @@ struct GlobalDirection::Impl {
   // complementary baseline
   bool have_comp = false;
   double comp_alpha = 0.0;
+  double track_alpha = 0.0;  // rad, north in the levelled frame (tracking filter)
+  double track_drift = 0.0;  // rad/s, its drift
   // fusion / imt
   HeadingKalman kf;
   std::optional<double> last_fix_t;
@@ -170,6 +173,7 @@ struct GlobalDirection::Impl {
     compass_sum.setZero();
     have_mag = false;
     have_comp = false;
+    track_alpha = track_drift = 0.0;
     kf = HeadingKalman{};
     last_fix_t.reset();
     window.clear();
@@ -361,14 +365,17 @@ struct GlobalDirection::Impl {
     // complementary
     const double raw = azimuth(level);
     if (!have_comp) {
-      comp_alpha = raw;
+      comp_alpha = track_alpha = raw;
+      track_drift = 0.0;
       have_comp = true;
     } else {
       const double dt = std::clamp(t - last_mag_t, 0.0, 1.0);
       comp_alpha = wrap_pi(comp_alpha + std::min(dt / s.complementary_tau, 1.0) * wrap_pi(raw - comp_alpha));
+      if (s.source == NorthSource::tracking) track(raw, dt);
     }
     if (s.source == NorthSource::fusion ||
-        (sink && (s.source == NorthSource::compass || s.source == NorthSource::complementary))) {
+        (sink && (s.source == NorthSource::compass || s.source == NorthSource::complementary ||
+                  s.source == NorthSource::tracking))) {
       if (window.full()) window.pop_front();
       window.push_back(MagSample{t, level});
       while (!window.empty() && window.front().t < t - s.fusion_window) window.pop_front();
@@ -381,6 +388,18 @@ struct GlobalDirection::Impl {
     }
     have_mag = true;
     last_mag_t = t;
+  }
+
+  // Tracking filter: north in the levelled frame drifts at the gyroscope's residual bias about
+  // gravity (unobservable to the attitude filter's accelerometer correction; iOS gyroscopes are
+  // not bias-corrected). A first-order complementary filter lags such a ramp by bias x tau; this
+  // one (a type-2 loop, critically damped, natural frequency 1 / tracking_time) learns the drift
+  // and follows it without lag.
+  void track(double raw, double dt) {
+    const double wn = 1.0 / s.tracking_time;
+    const double e = wrap_pi(raw - track_alpha);
+    track_alpha = wrap_pi(track_alpha + track_drift * dt + std::min(2.0 * wn * dt, 1.0) * e);
+    track_drift = std::clamp(track_drift + wn * wn * dt * e, -s.tracking_max_drift, s.tracking_max_drift);
   }
 
   void step(double t, const Vec3& walk) {
@@ -411,6 +430,9 @@ struct GlobalDirection::Impl {
       case NorthSource::complementary:
         if (!have_comp) return std::nullopt;
         return std::pair{comp_alpha, s.complementary_sigma_deg * kDeg};
+      case NorthSource::tracking:
+        if (!have_comp) return std::nullopt;
+        return std::pair{track_alpha, s.tracking_sigma_deg * kDeg};
       case NorthSource::fusion:
       case NorthSource::imt: {
         if (!kf.init) return std::nullopt;
@@ -459,7 +481,8 @@ std::optional<GlobalHeading> GlobalDirection::heading(double t, const Vec3& walk
   }
   const Vec3 north_level(std::sin(n->first), std::cos(n->first), 0.0);
   h.north_device = (device_to_level.conjugate() * north_level).normalized();
-  if (m.s.source == NorthSource::compass || m.s.source == NorthSource::complementary) {
+  if (m.s.source == NorthSource::compass || m.s.source == NorthSource::complementary ||
+      m.s.source == NorthSource::tracking) {
     h.fix_age_s = 0.0;
   } else if (m.last_fix_t) {
     h.fix_age_s = std::max(0.0, t - *m.last_fix_t);

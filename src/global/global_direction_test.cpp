@@ -138,11 +138,31 @@ TEST(GlobalDirection, FusionLearnsTheFramesYawDrift) {
   EXPECT_LT(diff_deg(heading_of_y(gd, 70.0), -55.0), 4.0);  // 10 s later, no readings
 }
 
+TEST(GlobalDirection, TrackingFollowsTheFramesYawDriftWithoutTheComplementarysLag) {
+  // The same drifting frame (0.5 deg/s): a first-order complementary filter lags a ramp by
+  // rate x tau (5 deg at tau 10 s); the tracking filter learns the rate and has no lag.
+  double err[2] = {0.0, 0.0};
+  int k = 0;
+  for (NorthSource src : {NorthSource::complementary, NorthSource::tracking}) {
+    GlobalDirectionSettings st;
+    st.source = src;
+    GlobalDirection gd(st);
+    for (double t = 0.0; t < 120.0; t += 0.02) gd.update_magnetometer(t, earth(20.0 + 0.5 * t), Quat::Identity());
+    err[k++] = diff_deg(heading_of_y(gd, 120.0), -80.0);
+  }
+  EXPECT_NEAR(err[0], 5.0, 0.5);
+  EXPECT_LT(err[1], 0.5);
+}
+
+TEST(GlobalDirection, TrackingIsTheDefaultNorthOfTheEstimator) {
+  EXPECT_EQ(EstimatorSettings{}.global.source, NorthSource::tracking);
+}
+
 TEST(GlobalDirection, NoHeadingWithoutMagnetometerAndSourceNames) {
   GlobalDirection gd;
   EXPECT_FALSE(gd.heading(1.0, Vec3::UnitY(), Quat::Identity()).has_value());
   for (NorthSource n : {NorthSource::compass, NorthSource::complementary, NorthSource::fusion,
-                        NorthSource::imt}) {
+                        NorthSource::imt, NorthSource::tracking}) {
     EXPECT_EQ(north_source_from_string(to_string(n)), n);
   }
   EXPECT_FALSE(north_source_from_string("gps").has_value());
@@ -184,7 +204,7 @@ TEST(GlobalDirection, SimulatedCorridorWithDipoles) {
   std::map<NorthSource, eval::HeadingGroup> by;
   std::map<NorthSource, double> fix_median;
   for (NorthSource src : {NorthSource::compass, NorthSource::complementary, NorthSource::fusion,
-                          NorthSource::imt}) {
+                          NorthSource::imt, NorthSource::tracking}) {
     gs.source = src;
     auto ev = events;
     attach_headings(ev, headings_for(tr, ev, gs));
@@ -243,7 +263,9 @@ TEST(GlobalDirection, SimulatedCorridorWithDipoles) {
   std::cout << "corridor north-only median / p90, deg: compass " << c.north_only.median << " / "
             << c.north_only.p90 << ", complementary "
             << by[NorthSource::complementary].north_only.median << " / "
-            << by[NorthSource::complementary].north_only.p90 << ", fusion " << f.north_only.median
+            << by[NorthSource::complementary].north_only.p90 << ", tracking "
+            << by[NorthSource::tracking].north_only.median << " / "
+            << by[NorthSource::tracking].north_only.p90 << ", fusion " << f.north_only.median
             << " / " << f.north_only.p90 << " (at fixes " << fix_median[NorthSource::fusion]
             << "), fusion smoothed " << sm[0].north_only.median << " / " << sm[0].north_only.p90
             << ", imt " << by[NorthSource::imt].north_only.median << " (at fixes "

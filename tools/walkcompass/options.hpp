@@ -17,7 +17,7 @@ struct EstimatorOptions {
   std::string placement = "auto";
   std::string anchor = "auto";
   double palm_axis_prior = 0.0;
-  std::string north = "complementary";
+  std::string north = "tracking";
   /// Offline: north smoothed forward and backward over the whole recording (reads it whole).
   bool smooth = false;
   double imt_clean_field_ut = 2.0;  ///< µT, IMT's clean-field rule (0: the paper's IMT alone)

@@ -27,10 +27,14 @@ enum class NorthSource : std::uint8_t {
   complementary,  ///< gyro + compass complementary filter, time constant `tau` (baseline)
   fusion,         ///< Kalman filter on (north azimuth, yaw bias), gated compass updates
   imt,            ///< Iterative Magnetic Triangulation fixes (paper, Algorithm 1) + gyro between
+  /// Second-order complementary filter: also tracks the drift of the gyroscope's heading (its
+  /// bias about gravity), which a first-order one turns into a lag of bias x tau (beyond the
+  /// paper; docs/global.md, "Drift tracking")
+  tracking,
 };
 
 [[nodiscard]] std::string_view to_string(NorthSource s) noexcept;
-/// "compass", "complementary", "fusion", "imt"; nullopt otherwise.
+/// "compass", "complementary", "fusion", "imt", "tracking"; nullopt otherwise.
 [[nodiscard]] std::optional<NorthSource> north_source_from_string(std::string_view s) noexcept;
 
 struct GlobalDirectionSettings {
@@ -46,6 +50,11 @@ struct GlobalDirectionSettings {
   double local_sigma_deg = 10.0;
   double compass_sigma_deg = 15.0;        ///< deg, stated 1-sigma of the compass baseline's north
   double complementary_sigma_deg = 10.0;  ///< deg, stated 1-sigma of the complementary's north
+  /// s, 1/natural frequency of the tracking filter (critically damped); fitted on Guillaume's
+  /// traces among 10, 15, 20, 30 s, and also the best on Thibaud's (docs/global.md)
+  double tracking_time = 15.0;
+  double tracking_max_drift = 0.2;   ///< rad/s, clamp of its drift (iOS gyroscopes: up to 0.1)
+  double tracking_sigma_deg = 10.0;  ///< deg, stated 1-sigma of the tracking filter's north
   // Fusion (Kalman) tunables, each with its unit:
   double yaw_bias_noise = 1e-4;     ///< rad/s/sqrt(s), random walk of the frame's yaw drift
   double north_noise = 1e-3;        ///< rad/sqrt(s), random walk of north in the frame
