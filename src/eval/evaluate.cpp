@@ -204,10 +204,23 @@ HeadingStats heading_stats(const std::vector<double>& errors) {
   return s;
 }
 
+void merge_baseline(TraceResult& r, const TraceResult& baseline) {
+  // Both lists are in event order; match by time (the same events, so equal times).
+  std::size_t j = 0;
+  for (auto& h : r.heading_scored) {
+    while (j < baseline.heading_scored.size() && baseline.heading_scored[j].t < h.t) ++j;
+    if (j >= baseline.heading_scored.size()) break;
+    const auto& b = baseline.heading_scored[j];
+    if (b.t != h.t) continue;
+    h.baseline_error_deg = b.error_deg;
+    h.baseline_north_only_error_deg = b.north_only_error_deg;
+  }
+}
+
 std::vector<HeadingGroup> aggregate_heading(const std::vector<TraceResult>& traces) {
   struct Pool {
     HeadingGroup g;
-    std::vector<double> h, c, no, cno;
+    std::vector<double> h, c, no, cno, b, bno;
     std::size_t fix = 0, in_sigma = 0, with_sigma = 0;
   };
   std::map<std::tuple<std::string, std::string, std::string>, Pool> pools;
@@ -226,6 +239,8 @@ std::vector<HeadingGroup> aggregate_heading(const std::vector<TraceResult>& trac
       if (s.compass_error_deg) p.c.push_back(*s.compass_error_deg);
       if (s.north_only_error_deg) p.no.push_back(*s.north_only_error_deg);
       if (s.compass_north_only_error_deg) p.cno.push_back(*s.compass_north_only_error_deg);
+      if (s.baseline_error_deg) p.b.push_back(*s.baseline_error_deg);
+      if (s.baseline_north_only_error_deg) p.bno.push_back(*s.baseline_north_only_error_deg);
       p.fix += s.magnetic_fix ? 1 : 0;
       if (s.sigma_deg) {
         ++p.with_sigma;
@@ -240,6 +255,8 @@ std::vector<HeadingGroup> aggregate_heading(const std::vector<TraceResult>& trac
     p.g.compass = heading_stats(p.c);
     p.g.north_only = heading_stats(p.no);
     p.g.compass_north_only = heading_stats(p.cno);
+    p.g.baseline = heading_stats(p.b);
+    p.g.baseline_north_only = heading_stats(p.bno);
     p.g.fix_share = share(p.fix, p.h.size());
     p.g.sigma_coverage = share(p.in_sigma, p.with_sigma);
     out.push_back(std::move(p.g));
@@ -760,13 +777,16 @@ void print_step_table(std::ostream& out, const std::vector<GroupResult>& groups,
 void print_heading_table(std::ostream& out, const std::vector<HeadingGroup>& groups) {
   out << "Global walking heading error, degrees: |heading - truth walk_heading_deg| wrapped to "
          "[0, 180] at step events with a heading and valid truth (median / p75 / p90). compass = "
-         "the same walking direction with the raw compass as north. north only = the true local "
+         "the same walking direction with the raw compass as north; complementary = with the gyro "
+         "+ compass complementary baseline (tau 10 s) as north, at the same events. north only = "
+         "the true local "
          "direction (truth local_*) with the event's north (traces with local truth). fix % = "
          "share of those events with a magnetic update at most the fix age old; in 1σ % = share "
          "with error <= the stated 1-sigma.\n\n";
   Table table({"dataset", "placement", "disturbance", "north", "traces", "n", "heading, deg",
-               "compass, deg", "north only, deg", "compass north only, deg", "fix %", "in 1σ %"},
-              {false, false, false, false, true, true, true, true, true, true, true, true});
+               "compass, deg", "complementary, deg", "north only, deg", "compass north only, deg",
+               "complementary north only, deg", "fix %", "in 1σ %"},
+              {false, false, false, false, true, true, true, true, true, true, true, true, true, true});
   auto triple = [](const HeadingStats& s) {
     return s.n == 0 ? std::string("-")
                     : fmt(s.median, 1) + " / " + fmt(s.p75, 1) + " / " + fmt(s.p90, 1);
@@ -774,7 +794,8 @@ void print_heading_table(std::ostream& out, const std::vector<HeadingGroup>& gro
   for (const auto& g : groups) {
     table.add({g.dataset, g.placement_label, g.disturbance, g.north_source.empty() ? "-" : g.north_source,
                num(g.traces), num(g.heading.n), triple(g.heading), triple(g.compass),
-               triple(g.north_only), triple(g.compass_north_only), pct(g.fix_share),
+               triple(g.baseline), triple(g.north_only), triple(g.compass_north_only),
+               triple(g.baseline_north_only), pct(g.fix_share),
                pct(g.sigma_coverage)});
   }
   if (table.empty()) {
@@ -918,6 +939,8 @@ void write_json(std::ostream& out, const EvalReport& report, bool with_events) {
                   {"compass", json_of(g.compass)},
                   {"north_only", json_of(g.north_only)},
                   {"compass_north_only", json_of(g.compass_north_only)},
+                  {"complementary", json_of(g.baseline)},
+                  {"complementary_north_only", json_of(g.baseline_north_only)},
                   {"fix_share", jnum(g.fix_share)},
                   {"sigma_coverage", jnum(g.sigma_coverage)}});
   }

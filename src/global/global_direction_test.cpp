@@ -317,6 +317,25 @@ TEST(HeadingEvaluation, ErrorsNorthOnlyAndFixShare) {
   EXPECT_NEAR(g[0].fix_share, 3.0 / 9.0, 1e-9);
   EXPECT_NEAR(g[0].sigma_coverage, 0.0, 1e-9);
   EXPECT_NEAR(g[0].heading.median, 14.0, 1e-6);
+  EXPECT_EQ(g[0].baseline.n, 0u);  // no control merged
+  // The control run (the complementary baseline's north) at the same events: its errors are
+  // carried beside the source's, event by event; an event the control did not score has none.
+  auto control_events = ev;
+  for (auto& e : control_events) {
+    e.heading_deg = 110.0;  // north 10 deg off instead of 4
+    e.north_device = Vec3(-std::cos(-10.0 * kDeg), std::sin(-10.0 * kDeg), 0.0);
+  }
+  control_events.erase(control_events.begin() + 2);
+  auto merged = r;
+  eval::merge_baseline(merged, eval::evaluate_trace(tr, control_events));
+  ASSERT_TRUE(merged.heading_scored[0].baseline_error_deg);
+  EXPECT_NEAR(*merged.heading_scored[0].baseline_error_deg, 20.0, 1e-6);
+  EXPECT_NEAR(*merged.heading_scored[0].baseline_north_only_error_deg, 10.0, 1e-6);
+  EXPECT_FALSE(merged.heading_scored[2].baseline_error_deg);
+  const auto gm = eval::aggregate_heading({merged});
+  EXPECT_EQ(gm[0].baseline.n, 8u);
+  EXPECT_NEAR(gm[0].baseline_north_only.median, 10.0, 1e-6);
+  EXPECT_NEAR(gm[0].north_only.median, 4.0, 1e-6);
   eval::EvalReport rep;
   rep.traces = {r};
   std::ostringstream js;

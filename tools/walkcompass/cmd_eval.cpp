@@ -116,6 +116,14 @@ TraceOutcome evaluate_one(const EvalInput& in, const EvalOptions& o,
     if (eo.smooth)
       attach_headings(events, smoothed_headings_for(trace, events, settings.global, settings.attitude));
     r.result = eval::evaluate_trace(trace, events, eval_settings);
+    if (trace.has_truth) {
+      // Issue 3's control: the same estimator with the complementary baseline as north, causal
+      // (the local direction does not depend on north, so the events are the same).
+      EstimatorSettings control = settings;
+      control.global.source = NorthSource::complementary;
+      eval::merge_baseline(r.result,
+                           eval::evaluate_trace(trace, run_estimator(trace, control), eval_settings));
+    }
     r.kind = TraceOutcome::Kind::scored;
   } catch (const InputError& e) {
     r.error = e.what();

@@ -110,6 +110,10 @@ struct HeadingScored {
   std::optional<double> compass_north_only_error_deg;  ///< the same with the compass's north
   std::optional<double> sigma_deg;              ///< heading_sigma_deg
   bool magnetic_fix = false;  ///< magnetic_fix_age_s <= heading_fix_max_age
+  /// The same two errors (heading, north only) with the gyro + compass complementary baseline
+  /// as north at the same event, when merge_baseline() was given its run (issue 3's control).
+  std::optional<double> baseline_error_deg;
+  std::optional<double> baseline_north_only_error_deg;
 };
 
 /// Median / p75 / p90 of absolute heading errors, degrees (NaN when n == 0).
@@ -207,9 +211,14 @@ struct HeadingGroup {
   std::string north_source;
   std::size_t traces = 0;   ///< traces with at least one scored heading
   HeadingStats heading, compass, north_only, compass_north_only;
+  HeadingStats baseline, baseline_north_only;  ///< the complementary baseline (merge_baseline)
   double fix_share = 0.0;       ///< share of scored events with a magnetic fix (NaN: none)
   double sigma_coverage = 0.0;  ///< share of scored events with error <= sigma (NaN: none)
 };
+/// Copies the heading errors of `baseline` (the same trace and events, north from the
+/// complementary baseline) into `r`'s HeadingScored entries at the same event times.
+void merge_baseline(TraceResult& r, const TraceResult& baseline);
+
 /// Groups traces that have scored headings, sorted by dataset, placement, disturbance.
 [[nodiscard]] std::vector<HeadingGroup> aggregate_heading(const std::vector<TraceResult>& traces);
 
