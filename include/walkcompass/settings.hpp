@@ -54,13 +54,17 @@ struct PlacementRule {
   /// true: the median takes steps of both legs (the phone does not move with a limb: palm);
   /// false: only steps of the same leg, whose limb phase matches (pocket, swing, ear).
   bool both_legs = false;
+  /// Weight each step of the trimmed mean by its rule's strength (the size of the forward
+  /// component found): docs/accuracy.md, "Strength-weighted mean" (palm only: elsewhere it did
+  /// not help on both users, and at the ear it slowed the simulated U-turn).
+  bool weight_by_strength = false;
 };
 
 /// Local walking direction (paper section 4.2).
 struct LocalDirectionSettings {
   LdeMethod method = LdeMethod::hwa;
   // HWA: per-step median error on Guillaume's traces (Thibaud in brackets), docs/hwa.md.
-  PlacementRule palm{StepRule::vertical_covariance, 0.15, 21, true};  ///< 21 deg (23)
+  PlacementRule palm{StepRule::vertical_covariance, 0.15, 21, true, true};  ///< 21 deg (23)
   PlacementRule pocket{StepRule::best_of_pocket_templates, 0.0};
   PlacementRule swing{StepRule::axis_sign, -0.1};           ///< 12 deg (12)
   PlacementRule ear{StepRule::template_match, 0.0};         ///< 21 deg (13)

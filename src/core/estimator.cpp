@@ -69,6 +69,7 @@ const LevelledSample& nearest(std::span<const LevelledSample> v, double t) {
 struct DoneStep {
   std::uint64_t index = 0;
   Vec3 local = Vec3::Zero();  // raw per-step direction, device frame at its heel strike
+  double strength = 0.0;      // StepDirection::strength (weight in the trimmed mean)
   bool valid = false;
 };
 
@@ -102,6 +103,7 @@ struct Estimator::Impl {
         out(kMaxQueuedEvents) {
     if constexpr (!kMirrorHistory) window_scratch.reserve(buffer.capacity());
     same.reserve(kMaxHistorySteps);
+    same_w.reserve(kMaxHistorySteps);
     median_scratch.reserve(kMaxHistorySteps);
     relevel_scratch.reserve(buffer.capacity());
     spread_scratch.reserve(kMaxHistorySteps);
@@ -124,6 +126,7 @@ struct Estimator::Impl {
   RingBuffer<DoneStep> done;        // the last kMaxHistorySteps steps' raw directions
   RingBuffer<StepEvent> out;        // events not yet polled
   std::vector<Vec3> same;              // median filter scratch (capacity kMaxHistorySteps)
+  std::vector<double> same_w;         // their strengths (capacity kMaxHistorySteps)
   std::vector<double> median_scratch;  // median_direction scratch (capacity kMaxHistorySteps)
   std::size_t dropped_samples = 0;  // history samples dropped early (accelerometer too fast)
   double last_dropped_t = -1e300;   // time of the newest of them (since the last gap reset)
@@ -344,6 +347,7 @@ struct Estimator::Impl {
     d.index = p.index;
     if (dir) {
       d.local = (q_at_t.conjugate() * dir->world).normalized();
+      d.strength = dir->strength;
       d.valid = true;
     }
     done.push_back(d);  // full: the oldest step leaves
@@ -356,9 +360,12 @@ struct Estimator::Impl {
     // reversal (walking backward) is followed within three steps while up to two flips in a row
     // are voted out.
     same.clear();
+    same_w.clear();
     for (auto it = done.rbegin(); it != done.rend(); ++it) {
-      if (it->valid && (rule.both_legs || (it->index % 2) == (p.index % 2)))
+      if (it->valid && (rule.both_legs || (it->index % 2) == (p.index % 2))) {
         same.push_back(it->local);
+        same_w.push_back(it->strength);
+      }
       if (static_cast<int>(same.size()) >= rule.median_steps) break;
     }
     if (d.valid) ++estimates;
@@ -372,8 +379,12 @@ struct Estimator::Impl {
       if (settings.local.trim_deg > 0.0) {
         const double cos_trim = std::cos(settings.local.trim_deg * 3.14159265358979 / 180.0);
         Vec3 sum = Vec3::Zero();
-        for (const auto& v : same)
-          if (v.dot(axis) >= cos_trim) sum += v;
+        // Each step weighted by the size of the forward component its rule found
+        // (StepDirection::strength): a weak stride's direction is mostly noise.
+        for (std::size_t i = 0; i < same.size(); ++i) {
+          const double weight = rule.weight_by_strength ? same_w[i] : 1.0;
+          if (same[i].dot(axis) >= cos_trim) sum += weight * same[i];
+        }
         sum -= sum.dot(e.gravity_dir) * e.gravity_dir;
         if (sum.norm() > 1e-9) axis = sum.normalized();
       }
