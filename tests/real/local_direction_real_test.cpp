@@ -154,8 +154,8 @@ void target_or_guard(const char* what, double measured, double target, double gu
 TEST(InriaLocalDirectionNotYetMet, PalmMedian) {
   WALKCOMPASS_REQUIRE_CORPUS("inria-attitude");
   const auto& s = stats(run_dataset("inria-attitude", true), "palm");
-  target_or_guard("palm_median_deg", s.median, 12.0, 13.8);
-  target_or_guard("palm_straight_median_deg", s.median_straight, 8.0, 10.5);
+  target_or_guard("palm_median_deg", s.median, 12.0, 13.0);
+  target_or_guard("palm_straight_median_deg", s.median_straight, 8.0, 9.8);
   EXPECT_LE(s.flip_share, 0.05);
 }
 
