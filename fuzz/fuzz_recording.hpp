@@ -39,13 +39,16 @@ inline void check_trace(const Trace& t) {
   }
 }
 
-/// Reads `path` as `format`, tolerant then strict, and, detected, as whatever it looks like.
-inline void read_as(const std::string& path, io::RecordingFormat format) {
+/// Reads `path` as `format` (with `columns`, when given, as a CSV file of that column map),
+/// tolerant then strict, and, detected, as whatever it looks like.
+inline void read_as(const std::string& path, io::RecordingFormat format,
+                    const io::ColumnMap* columns = nullptr) {
   for (const bool strict : {false, true}) {
     io::ReadReport report;
     io::InputSummary summary;
     io::ReadOptions options;
     options.format = format;
+    if (columns != nullptr) options.columns = *columns;
     options.report = &report;
     options.summary = &summary;
     options.strict = strict;

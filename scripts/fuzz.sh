@@ -17,8 +17,9 @@ cd "$(dirname "$0")/.."
 secs=${1:-600}
 shift || true
 targets=("$@")
-((${#targets[@]})) || targets=(trace_dir meta phyphox phyphox_raw sensor_logger ms_ilc ipin
-                                inria_android inria_ios cof estimator)
+if ((${#targets[@]} == 0)); then  # every target: fuzz/fuzz_TARGET.cpp (as fuzz/CMakeLists.txt)
+  for f in fuzz/fuzz_*.cpp; do f=${f#fuzz/fuzz_}; targets+=("${f%.cpp}"); done
+fi
 jobs=${FUZZ_JOBS:-1}
 build=build-fuzz
 

@@ -66,6 +66,36 @@ for f in data/formats/ms-ilc/*.txt "$shared"/ms-ilc/*.txt; do [[ -f $f ]] && sin
 for f in fuzz/seeds/ipin/*/*.txt "$shared"/ipin/*.txt; do [[ -f $f ]] && single ipin "$f" 120; done
 each_dir inria_android data/formats/inria-android/* "$shared"/inria-android/*
 each_dir inria_ios data/formats/inria-ios/* "$shared"/inria-ios/*
+# The CSV reader of a column map: the column map (what --columns takes) on the first line, then
+# the CSV file (fuzz/fuzz_generic_csv.cpp). The committed sample as the wide CSV of the tests of
+# --columns (tests/cli/make_wide_csv.sh: ',' and ';' with decimal commas), by name and by number
+# (no header, tabs), the sample's own accelerometer.csv, and the phyphox exports when present.
+mkdir -p "$out/generic_csv"
+csvmap() {  # csvmap MAP FILE [FILTER]: one seed, MAP then the first lines of FILE
+  n=$((n + 1))
+  { printf '%s\n' "$1"; head -n "$lines" "$2" | ${3:-cat}; } >"$out/generic_csv/seed$n"
+}
+wide=$(mktemp -d)
+sh tests/cli/make_wide_csv.sh data/sample "$wide"
+# The first rows of each sensor (the gyroscope and magnetometer rows start later than the 40th).
+for f in walk walk_semicolon; do
+  awk -F'[,;]' 'NR == 1 || n[$NF]++ < 13' "$wide/$f.csv" >"$wide/$f.cut" && mv "$wide/$f.cut" "$wide/$f.csv"
+done
+wide_map="t=time_ms:ms,ax=acc_x,ay=-acc_y_neg,az=acc_z,gx=gyr_x,gy=gyr_y,gz=gyr_z,mx=mag_x,my=mag_y,mz=mag_z"
+csvmap "$wide_map" "$wide/walk.csv"
+csvmap "$wide_map" "$wide/walk_semicolon.csv"
+csvmap " t = \"time_ms\" : ms , ax=acc_x:g, ay=-acc_y_neg , az=acc_z,gx=gyr_x:deg/s,gy=gyr_y,gz=gyr_z,mx=mag_x:nT,my=mag_y,mz=mag_z" "$wide/walk.csv"
+tail -n +2 "$wide/walk.csv" | tr ',' '\t' >"$wide/numbers.tsv"
+csvmap "t=1:us,ax=2:m/s^2,ay=-3,az=4,gx=5:rad/s,gy=6,gz=7,mx=8:G,my=9,mz=10" "$wide/numbers.tsv"
+# integer unix times in units of 0.1 ms (kept exact), accelerometer only
+awk -F'\t' -v OFS='\t' '{ $1 = sprintf("1734000000%06d", $1 * 10); print $1, $2, $3, $4 }' \
+  "$wide/numbers.tsv" >"$wide/unix.tsv"
+csvmap "t=1:ns,ax=2,ay=3,az=4" "$wide/unix.tsv"
+rm -rf "$wide"
+csvmap "t=t,ax=x,ay=y,az=z" data/sample/accelerometer.csv
+for f in "$shared"/phyphox/*/Accelerometer.csv; do
+  [[ -f $f ]] && csvmap "t=Time (s),ax=Acceleration x (m/s^2),ay=Acceleration y (m/s^2),az=Acceleration z (m/s^2)" "$f"
+done
 single cof data/geomag/WMM2025.COF 1000
 single cof data/geomag/WMM2025.COF 12
 
