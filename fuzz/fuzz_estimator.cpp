@@ -16,7 +16,9 @@
 #include <cstdint>
 #include <cstring>
 #include <limits>
+#include <string>
 
+#include "capi/settings.hpp"
 #include "walkcompass/estimator.hpp"
 #include "walkcompass/walkcompass.h"
 
@@ -97,20 +99,11 @@ void settings_from(Bytes& in, wc_settings& c) {
   c.attitude_gain = (a & 0x40) ? 0.0 : 0.5;
 }
 
+// The C++ settings of the same C settings, mapped as wc_create maps them (src/capi/settings.hpp).
 walkcompass::EstimatorSettings to_cpp(const wc_settings& c) {
   walkcompass::EstimatorSettings s;
-  s.placement.forced = static_cast<walkcompass::Placement>(c.placement);
-  s.local.method = c.method == WC_METHOD_PAPER ? walkcompass::LdeMethod::paper
-                                               : walkcompass::LdeMethod::hwa;
-  s.history = c.history_s;
-  s.gap_reset = c.gap_reset_s;
-  s.attitude.gain = c.attitude_gain;
-  s.steps.min_interval = c.step_min_interval_s;
-  s.steps.max_interval = c.step_max_interval_s;
-  s.steps.min_prominence = c.step_min_prominence;
-  s.local.max_turn_rate = c.max_turn_rate;
-  s.local.warmup_steps = c.warmup_steps;
-  s.placement.min_confidence = c.placement_min_confidence;
+  std::string why;
+  if (!walkcompass::capi::to_estimator_settings(c, s, why)) __builtin_trap();  // wc_create took them
   return s;
 }
 
