@@ -65,7 +65,7 @@ each_dir sensor_logger fuzz/seeds/sensor_logger/*
 for f in data/formats/ms-ilc/*.txt "$shared"/ms-ilc/*.txt; do [[ -f $f ]] && single ms_ilc "$f" 120; done
 for f in fuzz/seeds/ipin/*/*.txt "$shared"/ipin/*.txt; do [[ -f $f ]] && single ipin "$f" 120; done
 each_dir inria_android data/formats/inria-android/* "$shared"/inria-android/*
-each_dir inria_ios data/formats/inria-ios/* "$shared"/inria-ios/*
+each_dir inria_ios data/formats/inria-ios/* fuzz/seeds/inria_ios/* "$shared"/inria-ios/*
 # The CSV reader of a column map: the column map (what --columns takes) on the first line, then
 # the CSV file (fuzz/fuzz_generic_csv.cpp). The committed sample as the wide CSV of the tests of
 # --columns (tests/cli/make_wide_csv.sh: ',' and ';' with decimal commas), by name and by number
@@ -93,6 +93,10 @@ awk -F'\t' -v OFS='\t' '{ $1 = sprintf("1734000000%06d", $1 * 10); print $1, $2,
 csvmap "t=1:ns,ax=2,ay=3,az=4" "$wide/unix.tsv"
 rm -rf "$wide"
 csvmap "t=t,ax=x,ay=y,az=z" data/sample/accelerometer.csv
+for f in fuzz/seeds/generic_csv/*.txt; do  # reproducers of the bugs found (docs/fuzzing.md)
+  n=$((n + 1))
+  cp "$f" "$out/generic_csv/seed$n"
+done
 for f in "$shared"/phyphox/*/Accelerometer.csv; do
   [[ -f $f ]] && csvmap "t=Time (s),ax=Acceleration x (m/s^2),ay=Acceleration y (m/s^2),az=Acceleration z (m/s^2)" "$f"
 done

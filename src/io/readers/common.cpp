@@ -188,12 +188,23 @@ void sort_noting(std::vector<SensorSample>& v, std::string_view sensor, ReadRepo
   }
 }
 
-void shift_time(Trace& trace, double t0) {
+void shift_time(Trace& trace, double t0, const std::string& file) {
   for (auto* v : {&trace.accelerometer, &trace.gyroscope, &trace.magnetometer}) {
-    for (auto& s : *v) s.t -= t0;
+    for (auto& s : *v) {
+      const double t = s.t - t0;
+      if (!std::isfinite(t))
+        throw InputError(file, 0, "sensor times " + fmt(s.t) + " s and " + fmt(t0) +
+                                      " s are too far apart to subtract: a timestamp is wrong");
+      s.t = t;
+    }
   }
   for (auto& r : trace.truth) r.t -= t0;
   for (auto& s : trace.steps) s -= t0;
+}
+
+double int_diff(std::int64_t a, std::int64_t b) noexcept {
+  const auto ua = static_cast<std::uint64_t>(a), ub = static_cast<std::uint64_t>(b);
+  return a >= b ? static_cast<double>(ua - ub) : -static_cast<double>(ub - ua);
 }
 
 double first_sensor_time(const Trace& trace) {

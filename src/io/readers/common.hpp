@@ -79,8 +79,12 @@ void split_blanks(std::string_view line, std::vector<std::string_view>& out);
 std::size_t sort_by_time(std::vector<SensorSample>& v);
 /// Sorts, and adds a note to the report when anything had to be sorted.
 void sort_noting(std::vector<SensorSample>& v, std::string_view sensor, ReadReport& report);
-/// Subtracts t0 from every time of the trace's sensors and truth.
-void shift_time(Trace& trace, double t0);
+/// Subtracts t0 from every time of the trace's sensors and truth. Throws InputError(file, 0) when
+/// a sensor time is then out of the range of a double (sensors whose times lie ~1e308 apart: a
+/// timestamp is wrong), so that every time of an accepted trace stays finite.
+void shift_time(Trace& trace, double t0, const std::string& file);
+/// a - b without the overflow of int64 subtraction (exact whenever the difference is below 2^53).
+[[nodiscard]] double int_diff(std::int64_t a, std::int64_t b) noexcept;
 /// Smallest time over accelerometer, gyroscope and magnetometer (0 when all are empty).
 [[nodiscard]] double first_sensor_time(const Trace& trace);
 /// Largest time over the three sensors.

@@ -311,7 +311,11 @@ Trace read_generic_csv(const std::string& file, const ColumnMap& map, ReadReport
         t0_int = ti;
         t0 = traw;
       }
-      t = (integer && t0_integer ? static_cast<double>(ti - t0_int) : traw - t0) / time_div;
+      t = (integer && t0_integer ? int_diff(ti, t0_int) : traw - t0) / time_div;
+      // two finite times can be too far apart to subtract (1e308 after -1e308)
+      if (!std::isfinite(t))
+        r.fail("number out of range", "time " + std::string(tf) + " is out of range relative to the first row's (" +
+                                          fmt(t0, 12) + ")");
     } catch (const detail::RowError& e) {
       row_log.reject(e, r.unterminated());
       continue;
@@ -327,13 +331,18 @@ Trace read_generic_csv(const std::string& file, const ColumnMap& map, ReadReport
         Vec3 v(number(k), number(k + 1), number(k + 2));
         for (int a = 0; a < 3; ++a)
           if (map.columns[k + static_cast<std::size_t>(a)]->negate) v[a] = -v[a];
+        v *= scale[s];
+        // a finite number can overflow in the unit conversion (1e308 g)
+        if (!v.allFinite())
+          r.fail("number out of range", std::string(kStreams[s]) + ": a value is out of range once converted to " +
+                                            target[s]);
         if (any[s] && t <= last_t[s]) {
           const std::string times = "t = " + fmt(t, 10) + " after t = " + fmt(last_t[s], 10);
           if (t == last_t[s])
             r.fail("duplicated timestamp", "duplicated timestamp: " + times + " (the first is kept)");
           r.fail("time goes backwards", "time goes backwards: " + times);
         }
-        out[s]->push_back({static_cast<SensorKind>(s), t, v * scale[s]});
+        out[s]->push_back({static_cast<SensorKind>(s), t, v});
         last_t[s] = t;
         any[s] = true;
         logs[static_cast<std::size_t>(s)]->used();
@@ -348,7 +357,7 @@ Trace read_generic_csv(const std::string& file, const ColumnMap& map, ReadReport
                                   column_text(2) + ", " + column_text(3) + " was empty or rejected");
   // The clock starts at the first sensor sample.
   const double first_t = first_sensor_time(trace);
-  shift_time(trace, first_t);
+  shift_time(trace, first_t, file);
   const auto& tc = *map.columns[0];
   report.clock = (tc.number > 0 ? "column " + std::to_string(tc.number) : "column '" + tc.name + "'") +
                  " in " + map.time_unit + ", minus the first row's" +

@@ -241,6 +241,52 @@ TEST(GenericCsv, WholeFileErrors) {
   EXPECT_THROW((void)read_recording(f.path, o), InputError);  // csv needs a map
 }
 
+// Found by review while adding fuzz_generic_csv (docs/fuzzing.md): integer times at the ends of
+// int64 overflowed in `t - first t` (undefined); two finite times 1e308 apart made an infinite
+// t, and 1e308 g an infinite acceleration (non-finite samples in an accepted Trace); sensors
+// whose first times lie 1e308 apart overflowed in the shift to t = 0 at the first sample.
+TEST(GenericCsv, IntegerTimesAtTheEndsOfInt64DoNotOverflow) {
+  const CsvFile f("-9223372036854775808,0,0,9.8\n9223372036854775807,0,0,9.8\n");
+  const Read r = read(f.path, "t=1:ns,ax=2,ay=3,az=4");
+  ASSERT_EQ(r.trace.accelerometer.size(), 2u);
+  EXPECT_EQ(r.trace.accelerometer[0].t, 0.0);
+  EXPECT_DOUBLE_EQ(r.trace.accelerometer[1].t, 18446744073.709551615);
+}
+
+TEST(GenericCsv, ValuesAndTimesOutOfRangeOnceConvertedAreBadRows) {
+  const CsvFile f(
+      "-1e308,0,0,1\n"
+      "1e308,0,0,1\n"         // 2: 1e308 - (-1e308) s: beyond a double
+      "-9e307,1e308,0,1\n"    // 3: 1e308 g: beyond a double in m/s^2
+      "-8e307,0,0,1\n");
+  const Read r = read(f.path, "t=1,ax=2:g,ay=3,az=4");
+  ASSERT_EQ(r.trace.accelerometer.size(), 2u);
+  for (const auto& s : r.trace.accelerometer) EXPECT_TRUE(std::isfinite(s.t) && s.v.allFinite());
+  std::ostringstream out;
+  print_summary(out, r.summary, "> ");
+  const std::string text = out.str();
+  for (const char* needle :
+       {"> accelerometer: read 4, used 2, rejected 2", "2 x number out of range, lines 2, 3: ",
+        "time 1e308 is out of range relative to the first row's"})
+    EXPECT_NE(text.find(needle), std::string::npos) << needle << "\n" << text;
+  EXPECT_NE(error_of(f.path, "t=1,ax=2:g,ay=3,az=4", true).find(":2: time 1e308 is out of range"),
+            std::string::npos);
+  const CsvFile g("0,1e308,0,1\n");
+  EXPECT_NE(error_of(g.path, "t=1,ax=2:g,ay=3,az=4", true)
+                .find(":1: accelerometer: a value is out of range once converted to m/s^2"),
+            std::string::npos);
+}
+
+TEST(GenericCsv, SensorTimesTooFarApartToShiftAreAnError) {
+  // the accelerometer starts at 1e308 s, the gyroscope at -1e308 s: t = 0 at the gyroscope's
+  // first sample would put the accelerometer at 2e308 s
+  const CsvFile f("0,,,,,,\n1e308,0,0,9.8,,,\n-1e308,,,,0,0,0\n");
+  EXPECT_NE(error_of(f.path, "t=1,ax=2,ay=3,az=4,gx=5,gy=6,gz=7")
+                .find(": sensor times 1e+308 s and -1e+308 s are too far apart to subtract"),
+            std::string::npos)
+      << error_of(f.path, "t=1,ax=2,ay=3,az=4,gx=5,gy=6,gz=7");
+}
+
 TEST(GenericCsv, MetaJsonBesideTheFileGivesWhatTheFormatDoesNotSay) {
   const CsvFile f("t,x,y,z\n0,1,2,3\n0.01,1,2,3\n");
   const CsvFile meta(R"({"dataset": "mine", "placement": "pocket", "date": 2024.5,

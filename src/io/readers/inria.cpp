@@ -226,7 +226,7 @@ Trace read_inria_ios(const std::string& dir, ReadReport& report, const RowPolicy
                    "not applied";
   } else {
     const double t0 = first_sensor_time(trace);
-    shift_time(trace, t0);
+    shift_time(trace, t0, dir);
     report.clock = "phone time since boot; no BootTime in description.txt: shifted by " +
                    fmt(t0, 10) + " s so that the first sample is at 0";
     report.notes.push_back("clock: description.txt has no BootTime; t = 0 at the first sample");

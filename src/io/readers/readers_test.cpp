@@ -305,6 +305,26 @@ TEST(InriaReader, ValueOverflowingInTheConversionIsABadRow) {
   EXPECT_NE(read_error(d.str()).find("out of range once converted"), std::string::npos);
 }
 
+// Found by review alongside GenericCsv.SensorTimesTooFarApart... (docs/fuzzing.md): without a BootTime the iOS
+// reader shifts t = 0 to the first sample of any sensor; an accelerometer at 1e308 s and a
+// gyroscope at -1e308 s overflowed to an infinite time in the accepted Trace.
+TEST(InriaReader, SensorTimesTooFarApartToShiftAreAnError) {
+  TempDir d;
+  write(d.file("description.txt"), "[Time]\n");
+  write(d.file("accelerometer.txt"), "1e308 0.0 0.0 -1.0\n1.5e308 0.0 0.0 -1.0\n");
+  write(d.file("gyroscope.txt"), "-1e308 0.1 0.1 0.1\n");
+  ReadOptions o;
+  o.format = RecordingFormat::inria_ios;
+  std::string what = "no error";
+  try {
+    (void)read_recording(d.str(), o);
+  } catch (const InputError& e) {
+    what = e.what();
+  }
+  EXPECT_NE(what.find(": sensor times 1e+308 s and -1e+308 s are too far apart"), std::string::npos)
+      << what;
+}
+
 // ---- IPIN (no licence: synthetic file in its exact format) ------------------------------------
 
 // Found alongside MsIlcReader.TimesFarApart...: the same truth grid from POSI landmarks.

@@ -72,17 +72,11 @@ Axis read_axis_file(const std::string& path, ReadReport& report, const RowPolicy
   return a;
 }
 
-/// a - b without the overflow of int64 subtraction (exact whenever the difference is below 2^53).
-double ns_diff(std::int64_t a, std::int64_t b) {
-  const auto ua = static_cast<std::uint64_t>(a), ub = static_cast<std::uint64_t>(b);
-  return a >= b ? static_cast<double>(ua - ub) : -static_cast<double>(ub - ua);
-}
-
 std::vector<SensorSample> to_samples(const Axis& a, SensorKind kind, std::int64_t t0, double sign) {
   std::vector<SensorSample> out;
   out.reserve(a.ns.size());
   for (std::size_t i = 0; i < a.ns.size(); ++i)
-    out.push_back({kind, ns_diff(a.ns[i], t0) * 1e-9, a.v[i] * sign});
+    out.push_back({kind, int_diff(a.ns[i], t0) * 1e-9, a.v[i] * sign});
   return out;
 }
 
