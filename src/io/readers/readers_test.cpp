@@ -305,9 +305,9 @@ TEST(InriaReader, ValueOverflowingInTheConversionIsABadRow) {
   EXPECT_NE(read_error(d.str()).find("out of range once converted"), std::string::npos);
 }
 
-// Found by review alongside GenericCsv.SensorTimesTooFarApart... (docs/fuzzing.md): without a BootTime the iOS
-// reader shifts t = 0 to the first sample of any sensor; an accelerometer at 1e308 s and a
-// gyroscope at -1e308 s overflowed to an infinite time in the accepted Trace.
+// Found by review alongside GenericCsv.SensorTimesTooFarApart... (docs/fuzzing.md): without a
+// BootTime the iOS reader shifts t = 0 to the first sample of any sensor; an accelerometer at
+// 1e308 s and a gyroscope at -1e308 s overflowed to an infinite time in the accepted Trace.
 TEST(InriaReader, SensorTimesTooFarApartToShiftAreAnError) {
   TempDir d;
   write(d.file("description.txt"), "[Time]\n");
