@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <optional>
 #include <span>
 #include <vector>
 
@@ -295,7 +296,15 @@ struct Estimator::Impl {
       window = window_scratch;
     }
     if (last_dropped_t >= lo) e.flags |= kStepIncomplete;  // samples lost to a too-fast stream
-    if (settings.local.relevel_stride && period > 0.0) relevel(window, q_at_t, e.t, period);
+    std::optional<Quat> stride_rotation;  // applied by relevel() to the window's accelerations
+    if (settings.local.relevel_stride && period > 0.0)
+      stride_rotation = relevel(window, q_at_t, e.t, period);
+    // relevel() leaves the samples' orientations unrotated unless an observer looks at the
+    // window (the direction rules read only t and accel): rotate the two needed here.
+    const auto levelled_orientation = [&](const LevelledSample& s) -> Quat {
+      if (stride_rotation && !observer) return *stride_rotation * s.orientation;
+      return s.orientation;
+    };
     e.gravity_dir = q_at_t.conjugate() * Vec3::UnitZ();
     StepWindow w{e.t, period, p.index, p.strike.prominence, q_at_t, window};
 
@@ -305,8 +314,8 @@ struct Estimator::Impl {
     bool usable = !window.empty() && window.back().t >= e.t + 0.95 * period &&
                   window.front().t <= e.t - 0.95 * period;
     if (usable) {
-      const Quat& q0 = nearest(window, e.t - period).orientation;
-      const Quat& q1 = nearest(window, e.t + period).orientation;
+      const Quat q0 = levelled_orientation(nearest(window, e.t - period));
+      const Quat q1 = levelled_orientation(nearest(window, e.t + period));
       const Quat rel = q1 * q0.conjugate();  // levelled frame
       const double yaw = 2.0 * std::atan2(rel.z(), rel.w());
       const double rate = std::abs(std::remainder(yaw, 2.0 * 3.14159265358979)) / (2.0 * period);
@@ -400,8 +409,13 @@ struct Estimator::Impl {
   // zero: a mean left in the levelled frame is the attitude filter's tilt error (a linear
   // acceleration it took for gravity). Rotate the window (and the heel-strike orientation) so
   // that the mean points along gravity. Small, consistent gains on both Inria users
-  // (docs/accuracy.md, "Stride re-levelling").
-  void relevel(std::span<const LevelledSample>& window, Quat& q_at_t, double t, double period) {
+  // (docs/accuracy.md, "Stride re-levelling"). Returns the rotation, if any.
+  //
+  // The samples' orientations are rotated too only when an observer will see the window: the
+  // direction rules read t and accel alone, and rotating ~170 quaternions per step was ~7% of
+  // the pipeline (docs/performance.md); complete() rotates the two it needs.
+  std::optional<Quat> relevel(std::span<const LevelledSample>& window, Quat& q_at_t, double t,
+                              double period) {
     Vec3 mean = Vec3::Zero();
     double n = 0.0;
     for (const auto& s : window) {
@@ -409,14 +423,20 @@ struct Estimator::Impl {
       mean += s.accel;
       n += 1.0;
     }
-    if (n <= 0.0) return;
+    if (n <= 0.0) return std::nullopt;
     const Vec3 up(0.0, 0.0, kGravity);
     const Quat r = Quat::FromTwoVectors(mean / n + up, Vec3::UnitZ());
     relevel_scratch.clear();  // capacity reserved at construction: no allocation
-    for (const auto& s : window)
-      relevel_scratch.push_back(LevelledSample{s.t, r * (s.accel + up) - up, r * s.orientation});
+    if (observer) {
+      for (const auto& s : window)
+        relevel_scratch.push_back(LevelledSample{s.t, r * (s.accel + up) - up, r * s.orientation});
+    } else {
+      for (const auto& s : window)
+        relevel_scratch.push_back(LevelledSample{s.t, r * (s.accel + up) - up, s.orientation});
+    }
     window = relevel_scratch;
     q_at_t = r * q_at_t;
+    return r;
   }
 
   // 1-sigma of the local direction: the median angle of the filtered steps from the result,
