@@ -5,16 +5,6 @@
 
 namespace walkcompass {
 
-double ForwardTemplate::at(double phase) const noexcept {
-  double p = phase - std::floor(phase);
-  const double x = p * kBins - 0.5;  // bin centres at (i + 0.5) / kBins
-  const double f = std::floor(x);
-  const int i0 = (static_cast<int>(f) % kBins + kBins) % kBins;
-  const int i1 = (i0 + 1) % kBins;
-  const double w = x - f;
-  return (1.0 - w) * value[i0] + w * value[i1];
-}
-
 void ForwardTemplate::normalise() noexcept {
   double mean = 0.0;
   for (double v : value) mean += v;

@@ -1,6 +1,7 @@
 #include "walkcompass/local/local_direction.hpp"
 
 #include <Eigen/Eigenvalues>
+#include <array>
 #include <cmath>
 #include "util/fast_math.hpp"
 
@@ -38,26 +39,47 @@ std::optional<Vec3> principal_axis(const StepWindow& w) {
   return Vec3(axis.x(), axis.y(), 0.0);
 }
 
-std::optional<StepDirection> hwa_step_direction(const StepWindow& w,
-                                                const ForwardTemplate& profile) {
-  if (w.period <= 0.0 || w.samples.size() < 8) return std::nullopt;
-  Eigen::Vector2d d = Eigen::Vector2d::Zero();
-  double norm = 0.0;
+namespace {
+
+// The matched filter of hwa_step_direction for N profiles in one pass over the window: the phase,
+// the sample weight and the interpolation position are shared (the pocket rule matches two
+// profiles per step; per-step work is a large share of the pipeline, docs/performance.md).
+template <std::size_t N>
+std::array<std::optional<StepDirection>, N> hwa_step_directions(
+    const StepWindow& w, const std::array<const ForwardTemplate*, N>& profiles) {
+  std::array<std::optional<StepDirection>, N> out;
+  if (w.period <= 0.0 || w.samples.size() < 8) return out;
+  std::array<Eigen::Vector2d, N> d;
+  d.fill(Eigen::Vector2d::Zero());
+  std::array<double, N> norm{};
   for (std::size_t i = 0; i < w.samples.size(); ++i) {
     const auto& s = w.samples[i];
     const double phase = (s.t - w.t) / w.period;
     if (phase < -1.0 || phase >= 1.0) continue;
-    const double f = profile.at(phase);
+    const ForwardTemplate::Position at = ForwardTemplate::locate(phase);
     const double dw = sample_weight(w.samples, i);
-    d += dw * f * s.accel.head<2>();
-    norm += dw * f * f;
+    for (std::size_t k = 0; k < N; ++k) {
+      const double f = profiles[k]->at(at);
+      d[k] += dw * f * s.accel.head<2>();
+      norm[k] += dw * f * f;
+    }
   }
-  if (norm <= 0.0 || d.norm() <= 0.0) return std::nullopt;
-  // Least-squares amplitude of the profile along the found direction, m/s^2.
-  StepDirection out;
-  out.strength = d.norm() / norm;
-  out.world = Vec3(d.x(), d.y(), 0.0).normalized();
+  for (std::size_t k = 0; k < N; ++k) {
+    if (norm[k] <= 0.0 || d[k].norm() <= 0.0) continue;
+    // Least-squares amplitude of the profile along the found direction, m/s^2.
+    StepDirection r;
+    r.strength = d[k].norm() / norm[k];
+    r.world = Vec3(d[k].x(), d[k].y(), 0.0).normalized();
+    out[k] = r;
+  }
   return out;
+}
+
+}  // namespace
+
+std::optional<StepDirection> hwa_step_direction(const StepWindow& w,
+                                                const ForwardTemplate& profile) {
+  return hwa_step_directions<1>(w, {&profile})[0];
 }
 
 namespace {
@@ -184,8 +206,8 @@ std::optional<StepDirection> hwa_rule_step_direction(const StepWindow& w, Placem
       return axis_sign_step_direction(w, rule.lag);
     case StepRule::best_of_pocket_templates: {
       // Front or back pocket: the profile that explains more of the forward signal.
-      auto front = hwa_step_direction(w, builtin_forward_template(Placement::pocket));
-      auto back = hwa_step_direction(w, builtin_back_pocket_template());
+      const auto [front, back] = hwa_step_directions<2>(
+          w, {&builtin_forward_template(Placement::pocket), &builtin_back_pocket_template()});
       return (back && (!front || back->strength > front->strength)) ? back : front;
     }
   }

@@ -4,6 +4,7 @@
 #pragma once
 
 #include <array>
+#include <cmath>
 #include <span>
 
 #include "walkcompass/types.hpp"
@@ -16,8 +17,28 @@ struct ForwardTemplate {
   static constexpr int kBins = 20;
   std::array<double, kBins> value{};  ///< m/s^2 (only the shape matters)
 
+  /// Where a phase falls between the bins: value[i0] and value[i1] weighted 1 - w and w.
+  struct Position {
+    int i0 = 0, i1 = 0;
+    double w = 0.0;
+  };
+  /// The interpolation position of any phase (wrapped into [0, 1)). The same for every profile:
+  /// a caller matching several profiles at one phase locates it once.
+  [[nodiscard]] static Position locate(double phase) noexcept {
+    const double p = phase - std::floor(phase);
+    const double x = p * kBins - 0.5;  // bin centres at (i + 0.5) / kBins
+    const double f = std::floor(x);
+    // p in [0, 1] puts f in [-1, kBins - 1]: the wrap needs no modulo (per-sample hot path).
+    int i0 = static_cast<int>(f);
+    if (i0 < 0 || i0 >= kBins) i0 = (i0 % kBins + kBins) % kBins;
+    return {i0, i0 + 1 == kBins ? 0 : i0 + 1, x - f};
+  }
+  [[nodiscard]] double at(const Position& l) const noexcept {
+    return (1.0 - l.w) * value[static_cast<std::size_t>(l.i0)] +
+           l.w * value[static_cast<std::size_t>(l.i1)];
+  }
   /// Linear interpolation at any phase (wrapped into [0, 1): the profile is step-periodic).
-  [[nodiscard]] double at(double phase) const noexcept;
+  [[nodiscard]] double at(double phase) const noexcept { return at(locate(phase)); }
   /// Removes the mean and scales to unit RMS.
   void normalise() noexcept;
 };
