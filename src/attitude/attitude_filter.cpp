@@ -27,12 +27,6 @@ Quat exp_rotation(const Vec3& theta) {
   return Quat(Eigen::AngleAxisd(angle, theta / angle));
 }
 
-// Unit "up" (levelled +z) in the device frame: q^-1 (0, 0, 1), the third row of R(q).
-Vec3 up_of(const Quat& q) {
-  return Vec3(2.0 * (q.x() * q.z() - q.w() * q.y()), 2.0 * (q.y() * q.z() + q.w() * q.x()),
-              1.0 - 2.0 * (q.x() * q.x() + q.y() * q.y()));
-}
-
 // Product of two unit quaternions brought back to unit length. It is unit up to rounding (~1e-16),
 // so one Newton step of 1/sqrt (q (3 - |q|^2) / 2) restores it to the same precision as a
 // division by the norm, without the square root and the division.
@@ -52,8 +46,6 @@ void AttitudeFilter::reset() {
   have_gyro_ = false;
   initialised_ = false;
 }
-
-Vec3 AttitudeFilter::up_in_device() const { return up_of(q_); }
 
 void AttitudeFilter::update_gyroscope(double t, const Vec3& rate) {
   if (have_gyro_) {

@@ -38,7 +38,11 @@ class AttitudeFilter {
   /// Device -> levelled frame (z up).
   [[nodiscard]] const Quat& orientation() const noexcept { return q_; }
   /// Unit "up" vector in the device frame (opposite to gravity).
-  [[nodiscard]] Vec3 up_in_device() const;
+  /// (q^-1 (0, 0, 1), the third row of R(q); inline: asked once per accelerometer sample.)
+  [[nodiscard]] Vec3 up_in_device() const noexcept {
+    return Vec3(2.0 * (q_.x() * q_.z() - q_.w() * q_.y()), 2.0 * (q_.y() * q_.z() + q_.w() * q_.x()),
+                1.0 - 2.0 * (q_.x() * q_.x() + q_.y() * q_.y()));
+  }
   [[nodiscard]] const Vec3& gyro_bias() const noexcept { return bias_; }
 
  private:
