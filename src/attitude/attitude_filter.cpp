@@ -14,15 +14,25 @@ constexpr double kGravity = 9.80665;  // m/s^2
 // is below the rounding of a double, so the quaternion agrees with the sincos form to ~1e-16
 // without a square root, a division or sincos (docs/performance.md). Larger rotations take the
 // exact form.
-Quat exp_rotation(const Vec3& theta) {
+//
+// The exact form is out of line so that the Taylor path inlines into both updates: called, the
+// quaternion came back through memory on the attitude's serial dependency chain (~10% of the
+// pipeline in a perf profile).
+Quat exp_rotation_large(const Vec3& theta, double h2);
+
+inline Quat exp_rotation(const Vec3& theta) {
   const double h2 = 0.25 * theta.squaredNorm();
-  if (h2 < 0.01) {
+  if (h2 < 0.01) [[likely]] {
     const double c = 1.0 + h2 * (-1.0 / 2 + h2 * (1.0 / 24 + h2 * (-1.0 / 720 + h2 * (1.0 / 40320))));
     const double sinc =
         1.0 + h2 * (-1.0 / 6 + h2 * (1.0 / 120 + h2 * (-1.0 / 5040 + h2 * (1.0 / 362880))));
     const double k = 0.5 * sinc;
     return Quat(c, k * theta.x(), k * theta.y(), k * theta.z());
   }
+  return exp_rotation_large(theta, h2);
+}
+
+Quat exp_rotation_large(const Vec3& theta, double h2) {
   const double angle = std::sqrt(4.0 * h2);
   return Quat(Eigen::AngleAxisd(angle, theta / angle));
 }
