@@ -426,13 +426,18 @@ struct Estimator::Impl {
     if (n <= 0.0) return std::nullopt;
     const Vec3 up(0.0, 0.0, kGravity);
     const Quat r = Quat::FromTwoVectors(mean / n + up, Vec3::UnitZ());
-    relevel_scratch.clear();  // capacity reserved at construction: no allocation
-    if (observer) {
-      for (const auto& s : window)
-        relevel_scratch.push_back(LevelledSample{s.t, r * (s.accel + up) - up, r * s.orientation});
-    } else {
-      for (const auto& s : window)
-        relevel_scratch.push_back(LevelledSample{s.t, r * (s.accel + up) - up, s.orientation});
+    // r (a + up) - up = R a + (R up - up): one matrix-vector product per sample (the same up to
+    // rounding as rotating by the quaternion, at half the instructions).
+    const Eigen::Matrix3d rm = r.toRotationMatrix();
+    const Vec3 offset = rm.col(2) * kGravity - up;
+    relevel_scratch.resize(window.size());  // capacity reserved at construction: no allocation
+    for (std::size_t i = 0; i < window.size(); ++i) {
+      const LevelledSample& s = window[i];
+      LevelledSample& o = relevel_scratch[i];
+      o.t = s.t;
+      o.accel.noalias() = rm * s.accel;
+      o.accel += offset;
+      o.orientation = observer ? r * s.orientation : s.orientation;
     }
     window = relevel_scratch;
     q_at_t = r * q_at_t;
