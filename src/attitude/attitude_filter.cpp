@@ -22,6 +22,16 @@ Quat exp_rotation_large(const Vec3& theta, double h2);
 
 inline Quat exp_rotation(const Vec3& theta) {
   const double h2 = 0.25 * theta.squaredNorm();
+  if (h2 < 1e-5) {
+    // The accelerometer's corrections (gain dt |error| < 6 mrad after the first second) and
+    // slow turns (< 0.6 rad/s at 100 Hz): the terms from h^6 on are below 2e-18, far under the
+    // rounding of 1 (1.1e-16), and the shorter series takes two multiply-adds off the
+    // attitude's serial dependency chain.
+    const double c = 1.0 + h2 * (-1.0 / 2 + h2 * (1.0 / 24));
+    const double sinc = 1.0 + h2 * (-1.0 / 6 + h2 * (1.0 / 120));
+    const double k = 0.5 * sinc;
+    return Quat(c, k * theta.x(), k * theta.y(), k * theta.z());
+  }
   if (h2 < 0.01) [[likely]] {
     const double c = 1.0 + h2 * (-1.0 / 2 + h2 * (1.0 / 24 + h2 * (-1.0 / 720 + h2 * (1.0 / 40320))));
     const double sinc =
