@@ -65,6 +65,7 @@ void AttitudeFilter::reset() {
   last_rate_.setZero();
   have_gyro_ = false;
   initialised_ = false;
+  unnormalised_steps_ = 0;
 }
 
 void AttitudeFilter::update_gyroscope(double t, const Vec3& rate) {
@@ -73,7 +74,15 @@ void AttitudeFilter::update_gyroscope(double t, const Vec3& rate) {
     if (dt > 0.0 && dt <= s_.max_dt && initialised_) {
       // Trapezoidal rate over the interval; body-frame rates: q <- q * exp(w dt).
       const Vec3 w = 0.5 * (rate + last_rate_) - bias_;
-      q_ = renormalised(q_ * exp_rotation(w * dt));
+      q_ = q_ * exp_rotation(w * dt);
+      // The product of unit quaternions leaves |q| within ~1e-16 of 1: the accelerometer step
+      // that normally follows renormalises it, so this one only does when several gyroscope
+      // samples come in a row (a faster gyroscope, or none of the accelerometer). One Newton
+      // step less per sample pair on the attitude's serial dependency chain (docs/performance.md).
+      if (++unnormalised_steps_ >= kMaxUnnormalisedSteps) {
+        q_ = renormalised(q_);
+        unnormalised_steps_ = 0;
+      }
     }
   }
   last_rate_ = rate;
@@ -106,6 +115,7 @@ void AttitudeFilter::update_accelerometer(double t, const Vec3& specific_force) 
   double gain = (t - first_t_ < s_.initial_time) ? s_.initial_gain : s_.gain;
   if (!have_gyro_) gain = std::max(gain, s_.accel_only_gain);  // nothing else to follow
   q_ = renormalised(q_ * exp_rotation(gain * weight * dt * error));
+  unnormalised_steps_ = 0;
   if (have_gyro_) {
     bias_ -= s_.integral_gain * weight * dt * error;
     for (int i = 0; i < 3; ++i) bias_[i] = std::clamp(bias_[i], -s_.max_bias, s_.max_bias);

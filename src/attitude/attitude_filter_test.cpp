@@ -89,6 +89,17 @@ TEST(AttitudeFilter, RotationAboutTheVerticalIntegratesToTheYawChange) {
   EXPECT_LT(angle_between(f.up_in_device(), r0.conjugate() * Vec3::UnitZ()), 0.05 * kDeg);
 }
 
+TEST(AttitudeFilter, StaysUnitUnderGyroscopeOnlyUpdates) {
+  // The gyroscope step renormalises only every few samples (the accelerometer step does it
+  // otherwise): a long run of gyroscope samples alone must not let |q| drift.
+  AttitudeFilter f;
+  f.update_accelerometer(0.0, static_reading(Quat::Identity()));
+  for (int k = 0; k <= 100000; ++k)
+    f.update_gyroscope(0.005 * k, Vec3(1.3, -0.7, 2.1) * std::sin(0.001 * k));
+  EXPECT_NEAR(f.orientation().norm(), 1.0, 1e-14);
+  EXPECT_NEAR(f.up_in_device().norm(), 1.0, 1e-14);
+}
+
 TEST(AttitudeFilter, LearnsAConstantGyroscopeBiasOnAStaticPhone) {
   const Vec3 bias(0.05, 0.05, 0.0);
   AttitudeFilter f;

@@ -35,7 +35,7 @@ class AttitudeFilter {
   void reset();
 
   [[nodiscard]] bool initialised() const noexcept { return initialised_; }
-  /// Device -> levelled frame (z up).
+  /// Device -> levelled frame (z up); unit to within a few 1e-16.
   [[nodiscard]] const Quat& orientation() const noexcept { return q_; }
   /// Unit "up" vector in the device frame (opposite to gravity).
   /// (q^-1 (0, 0, 1), the third row of R(q); inline: asked once per accelerometer sample.)
@@ -55,6 +55,9 @@ class AttitudeFilter {
   double first_t_ = 0.0;
   bool have_gyro_ = false;
   bool initialised_ = false;
+  // Gyroscope steps since q_ was last renormalised (update_gyroscope).
+  static constexpr int kMaxUnnormalisedSteps = 4;
+  int unnormalised_steps_ = 0;
 };
 
 }  // namespace walkcompass
