@@ -437,8 +437,10 @@ struct Estimator::Impl {
       o.t = s.t;
       o.accel.noalias() = rm * s.accel;
       o.accel += offset;
-      o.orientation = observer ? r * s.orientation : s.orientation;
+      o.orientation = s.orientation;
     }
+    if (observer)
+      for (auto& o : relevel_scratch) o.orientation = r * o.orientation;
     window = relevel_scratch;
     q_at_t = r * q_at_t;
     return r;

@@ -25,13 +25,16 @@ struct ForwardTemplate {
   /// The interpolation position of any phase (wrapped into [0, 1)). The same for every profile:
   /// a caller matching several profiles at one phase locates it once.
   [[nodiscard]] static Position locate(double phase) noexcept {
-    const double p = phase - std::floor(phase);
-    const double x = p * kBins - 0.5;  // bin centres at (i + 0.5) / kBins
-    const double f = std::floor(x);
-    // p in [0, 1] puts f in [-1, kBins - 1]: the wrap needs no modulo (per-sample hot path).
-    int i0 = static_cast<int>(f);
-    if (i0 < 0 || i0 >= kBins) i0 = (i0 % kBins + kBins) % kBins;
-    return {i0, i0 + 1 == kBins ? 0 : i0 + 1, x - f};
+    // (Per-sample hot path. Without SSE4.1 std::floor is a ~10-instruction sequence: for the
+    // phases of a step window, [-1, 1), and for x below, it is a comparison or a truncation,
+    // with the same values.)
+    const double fl = (phase >= -1.0 && phase < 1.0) ? (phase < 0.0 ? -1.0 : 0.0) : std::floor(phase);
+    const double p = phase - fl;       // [0, 1]
+    const double x = p * kBins - 0.5;  // bin centres at (i + 0.5) / kBins; x in [-0.5, kBins - 0.5]
+    const int i0 = x < 0.0 ? -1 : static_cast<int>(x);  // floor(x), -1 .. kBins - 1
+    const double f = static_cast<double>(i0);
+    // The wrap needs no modulo: i0 = -1 is the last bin.
+    return {i0 < 0 ? kBins - 1 : i0, i0 + 1 == kBins ? 0 : i0 + 1, x - f};
   }
   [[nodiscard]] double at(const Position& l) const noexcept {
     return (1.0 - l.w) * value[static_cast<std::size_t>(l.i0)] +
