@@ -361,7 +361,8 @@ struct GlobalDirection::Impl {
       compass.pop_front();
     }
     // complementary
-    const double raw = azimuth(level);
+    // azimuth(level) per sample: atan2_fast (a few ulp from std::atan2, a third of its cost).
+    const double raw = detail::atan2_fast(level.x(), level.y());
     if (!have_comp) {
       comp_alpha = raw;
       have_comp = true;

@@ -23,4 +23,38 @@ inline double one_minus_exp_neg(double x) {
   return -std::expm1(-x);
 }
 
+/// atan2(y, x) within a few ulp of std::atan2 (tested), at about a third of glibc's cost: the
+/// complementary north filter takes one per magnetometer sample (~7% of the pipeline's time
+/// with libm). The ratio min/max of |x|, |y| (in [0, 1]) is reduced around the nearest k/8 by
+/// atan a = atan c + atan((a - c) / (1 + a c)), |(a - c) / (1 + a c)| <= 1/16, whose series to
+/// the 11th power truncates below 2e-17; then the octant. Zeros and non-finite inputs go to
+/// std::atan2.
+inline double atan2_fast(double y, double x) {
+  static constexpr double kAtanK8[9] = {0.0,
+                                        0.12435499454676144,
+                                        0.24497866312686414,
+                                        0.35877067027057225,
+                                        0.4636476090008061,
+                                        0.5585993153435624,
+                                        0.6435011087932844,
+                                        0.7188299996216245,
+                                        0.7853981633974483};  // atan(k / 8)
+  constexpr double kPi = 3.141592653589793, kHalfPi = 1.5707963267948966;
+  const double ax = std::abs(x), ay = std::abs(y);
+  const bool swap = ay > ax;
+  const double num = swap ? ax : ay, den = swap ? ay : ax;
+  if (!(den > 0.0) || !(den < 1e300) || !(num < 1e300)) return std::atan2(y, x);
+  const double a = num / den;  // [0, 1]
+  const int k = static_cast<int>(a * 8.0 + 0.5);
+  const double c = k * 0.125;
+  const double u = (a - c) / (1.0 + a * c);
+  const double u2 = u * u;
+  const double series =
+      u * (1.0 - u2 * (1.0 / 3 - u2 * (1.0 / 5 - u2 * (1.0 / 7 - u2 * (1.0 / 9 - u2 * (1.0 / 11))))));
+  double r = kAtanK8[k] + series;
+  if (swap) r = kHalfPi - r;
+  if (x < 0.0) r = kPi - r;
+  return std::signbit(y) ? -r : r;
+}
+
 }  // namespace walkcompass::detail

@@ -2,7 +2,10 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
+#include <cstdint>
+#include <string>
 
 namespace walkcompass {
 namespace {
@@ -14,6 +17,31 @@ TEST(FastMath, OneMinusExpNegMatchesExpm1) {
   }
   EXPECT_DOUBLE_EQ(detail::one_minus_exp_neg(0.0), 0.0);
   EXPECT_DOUBLE_EQ(detail::one_minus_exp_neg(50.0), 1.0);
+}
+
+TEST(FastMath, Atan2FastMatchesStdAtan2) {
+  // Every octant, near the axes and the diagonals, tiny and huge magnitudes.
+  std::uint64_t state = 12345;
+  const auto uniform = [&state] {  // portable LCG in [-1, 1)
+    state = state * 6364136223846793005ULL + 1442695040888963407ULL;
+    return static_cast<double>(state >> 11) / 4503599627370496.0 - 1.0;
+  };
+  double worst = 0.0;
+  for (int i = 0; i < 200000; ++i) {
+    const double scale = std::pow(10.0, 12.0 * uniform());
+    double y = scale * uniform(), x = scale * uniform();
+    if (i % 7 == 0) y = x * (1.0 + 1e-9 * uniform());  // near the diagonal
+    if (i % 11 == 0) y = 1e-12 * x * uniform();        // near the x axis
+    const double exact = std::atan2(y, x), fast = detail::atan2_fast(y, x);
+    const double ulp = std::nextafter(std::abs(exact), 10.0) - std::abs(exact);
+    worst = std::max(worst, std::abs(fast - exact) / ulp);
+    ASSERT_LE(std::abs(fast - exact), 4.0 * ulp) << y << " " << x;
+  }
+  RecordProperty("worst_ulp", std::to_string(worst));
+  for (double y : {0.0, -0.0, 1.0, -1.0})
+    for (double x : {0.0, -0.0, 1.0, -1.0}) EXPECT_EQ(detail::atan2_fast(y, x), std::atan2(y, x));
+  EXPECT_EQ(detail::atan2_fast(1.0, INFINITY), std::atan2(1.0, INFINITY));
+  EXPECT_TRUE(std::isnan(detail::atan2_fast(NAN, 1.0)));
 }
 
 }  // namespace
