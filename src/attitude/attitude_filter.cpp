@@ -14,23 +14,37 @@ constexpr double kGravity = 9.80665;  // m/s^2
 // is below the rounding of a double, so the quaternion agrees with the sincos form to ~1e-16
 // without a square root, a division or sincos (docs/performance.md). Larger rotations take the
 // exact form.
-Quat exp_rotation(const Vec3& theta) {
+//
+// The exact form is out of line so that the Taylor path inlines into both updates: called, the
+// quaternion came back through memory on the attitude's serial dependency chain (~10% of the
+// pipeline in a perf profile).
+Quat exp_rotation_large(const Vec3& theta, double h2);
+
+inline Quat exp_rotation(const Vec3& theta) {
   const double h2 = 0.25 * theta.squaredNorm();
-  if (h2 < 0.01) {
+  if (h2 < 1e-5) {
+    // The accelerometer's corrections (gain dt |error| < 6 mrad after the first second) and
+    // slow turns (< 0.6 rad/s at 100 Hz): the terms from h^6 on are below 2e-18, far under the
+    // rounding of 1 (1.1e-16), and the shorter series takes two multiply-adds off the
+    // attitude's serial dependency chain.
+    const double c = 1.0 + h2 * (-1.0 / 2 + h2 * (1.0 / 24));
+    const double sinc = 1.0 + h2 * (-1.0 / 6 + h2 * (1.0 / 120));
+    const double k = 0.5 * sinc;
+    return Quat(c, k * theta.x(), k * theta.y(), k * theta.z());
+  }
+  if (h2 < 0.01) [[likely]] {
     const double c = 1.0 + h2 * (-1.0 / 2 + h2 * (1.0 / 24 + h2 * (-1.0 / 720 + h2 * (1.0 / 40320))));
     const double sinc =
         1.0 + h2 * (-1.0 / 6 + h2 * (1.0 / 120 + h2 * (-1.0 / 5040 + h2 * (1.0 / 362880))));
     const double k = 0.5 * sinc;
     return Quat(c, k * theta.x(), k * theta.y(), k * theta.z());
   }
-  const double angle = std::sqrt(4.0 * h2);
-  return Quat(Eigen::AngleAxisd(angle, theta / angle));
+  return exp_rotation_large(theta, h2);
 }
 
-// Unit "up" (levelled +z) in the device frame: q^-1 (0, 0, 1), the third row of R(q).
-Vec3 up_of(const Quat& q) {
-  return Vec3(2.0 * (q.x() * q.z() - q.w() * q.y()), 2.0 * (q.y() * q.z() + q.w() * q.x()),
-              1.0 - 2.0 * (q.x() * q.x() + q.y() * q.y()));
+Quat exp_rotation_large(const Vec3& theta, double h2) {
+  const double angle = std::sqrt(4.0 * h2);
+  return Quat(Eigen::AngleAxisd(angle, theta / angle));
 }
 
 // Product of two unit quaternions brought back to unit length. It is unit up to rounding (~1e-16),
@@ -51,9 +65,8 @@ void AttitudeFilter::reset() {
   last_rate_.setZero();
   have_gyro_ = false;
   initialised_ = false;
+  unnormalised_steps_ = 0;
 }
-
-Vec3 AttitudeFilter::up_in_device() const { return up_of(q_); }
 
 void AttitudeFilter::update_gyroscope(double t, const Vec3& rate) {
   if (have_gyro_) {
@@ -61,7 +74,15 @@ void AttitudeFilter::update_gyroscope(double t, const Vec3& rate) {
     if (dt > 0.0 && dt <= s_.max_dt && initialised_) {
       // Trapezoidal rate over the interval; body-frame rates: q <- q * exp(w dt).
       const Vec3 w = 0.5 * (rate + last_rate_) - bias_;
-      q_ = renormalised(q_ * exp_rotation(w * dt));
+      q_ = q_ * exp_rotation(w * dt);
+      // The product of unit quaternions leaves |q| within ~1e-16 of 1: the accelerometer step
+      // that normally follows renormalises it, so this one only does when several gyroscope
+      // samples come in a row (a faster gyroscope, or none of the accelerometer). One Newton
+      // step less per sample pair on the attitude's serial dependency chain (docs/performance.md).
+      if (++unnormalised_steps_ >= kMaxUnnormalisedSteps) {
+        q_ = renormalised(q_);
+        unnormalised_steps_ = 0;
+      }
     }
   }
   last_rate_ = rate;
@@ -94,6 +115,7 @@ void AttitudeFilter::update_accelerometer(double t, const Vec3& specific_force) 
   double gain = (t - first_t_ < s_.initial_time) ? s_.initial_gain : s_.gain;
   if (!have_gyro_) gain = std::max(gain, s_.accel_only_gain);  // nothing else to follow
   q_ = renormalised(q_ * exp_rotation(gain * weight * dt * error));
+  unnormalised_steps_ = 0;
   if (have_gyro_) {
     bias_ -= s_.integral_gain * weight * dt * error;
     for (int i = 0; i < 3; ++i) bias_[i] = std::clamp(bias_[i], -s_.max_bias, s_.max_bias);

@@ -20,6 +20,8 @@ constexpr double kPi = std::numbers::pi;
 constexpr double kDeg = kPi / 180.0;
 
 double wrap_pi(double a) {
+  // Nearly always already in range, where fmod would return a + pi unchanged: skip the call.
+  if (const double x = a + kPi; x >= 0.0 && x < 2.0 * kPi) return x - kPi;
   a = std::fmod(a + kPi, 2.0 * kPi);
   if (a < 0.0) a += 2.0 * kPi;
   return a - kPi;
@@ -363,7 +365,8 @@ struct GlobalDirection::Impl {
       compass.pop_front();
     }
     // complementary
-    const double raw = azimuth(level);
+    // azimuth(level) per sample: atan2_fast (a few ulp from std::atan2, a third of its cost).
+    const double raw = detail::atan2_fast(level.x(), level.y());
     if (!have_comp) {
       comp_alpha = track_alpha = raw;
       track_drift = 0.0;
