@@ -277,7 +277,10 @@ void register_eval(CLI::App& app) {
       "error (degrees: median, 75th, 90th percentile, share of sign flips > 90 deg, coverage; "
       "all valid rows and straight walking only) beside two baselines (PCA of the levelled "
       "horizontal acceleration with the sign from the truth; device y axis for the palm), "
-      "step detection against steps.csv (precision, recall, F1, timing) and the placement "
+      "the global walking heading (degrees: with the estimated local direction and with the "
+      "true one, 'north only'; beside the raw compass and the gyro + compass complementary "
+      "baseline, which a second run of the estimator supplies at the same events), step "
+      "detection against steps.csv (precision, recall, F1, timing) and the placement "
       "classifier's confusion matrix against meta.json.");
   sub->add_option("CORPUS", opts->corpus,
                   "corpus, dataset or trace directories, raw recordings (any format 'run' reads;\n"
