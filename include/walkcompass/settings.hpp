@@ -94,13 +94,22 @@ struct LocalDirectionSettings {
   /// the same state, so a horizontal mean is the attitude filter's tilt error): docs/accuracy.md
   bool relevel_stride = true;
   /// 0..1, pull of a palm estimate toward the nearest levelled screen axis (+-x, +-y) of the
-  /// phone when that axis lies within palm_axis_gate_deg: for apps whose users look at the
-  /// screen and hold the phone square to the walk. 1 = take the axis; 0 (default) = no prior,
-  /// the phone may be held any way. On ms-ilc 1 halves the heading error, on Inria it helps one
-  /// user and not the other, and a phone held 20 deg off square gets 20 deg wrong
-  /// (docs/accuracy.md, "Palm screen-axis prior").
-  double palm_axis_prior = 0.0;
-  double palm_axis_gate_deg = 40.0;  ///< deg, beyond this from every screen axis: no prior
+  /// phone: a phone held in the palm is looked at, and then mostly held square to the walk.
+  /// 1 = take the axis, 0 = no prior. The pull applies only where this walk's own estimates
+  /// say the phone is held square (palm_axis_hold_deg) and fades in turns
+  /// (palm_axis_turn_rate); the sign stays the estimate's (docs/accuracy.md, "Palm screen-axis
+  /// prior"). Inria palm 12.7 -> 11.8 deg, straight rows 9.2 -> 7.2 deg.
+  double palm_axis_prior = 1.0;
+  double palm_axis_gate_deg = 40.0;  ///< deg, beyond this from every screen axis: no pull
+  /// rad/s: the pull fades linearly to 0 at this turn rate of the stride about the vertical (in
+  /// a turn the phone's axis leads the walk); 0 = no fading
+  double palm_axis_turn_rate = 0.5;
+  /// deg: the pull applies only while the median signed angle of the last palm_axis_hold_steps
+  /// palm estimates (before the pull) from their nearest screen axis is within this, so a phone
+  /// held further off square keeps its own estimate; >= palm_axis_gate_deg: no such test
+  double palm_axis_hold_deg = 10.0;
+  /// steps (1..256) of that median; the pull waits until all of them are in
+  int palm_axis_hold_steps = 40;
   /// 1-sigma of an estimate = sigma_per_spread x the median angle (deg) of the filtered steps
   /// from it, at least sigma_floor_deg (StepEvent::local_sigma_deg; docs/global.md)
   double sigma_per_spread = 1.56;

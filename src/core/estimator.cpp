@@ -101,7 +101,9 @@ struct Estimator::Impl {
         buffer(history_capacity(s.history)),
         pending(kMaxPendingSteps),
         done(kMaxHistorySteps),
-        out(kMaxQueuedEvents) {
+        out(kMaxQueuedEvents),
+        axis_offsets(static_cast<std::size_t>(std::clamp(s.local.palm_axis_hold_steps, 1, 256))) {
+    offset_scratch.reserve(axis_offsets.capacity());
     if constexpr (!kMirrorHistory) window_scratch.reserve(buffer.capacity());
     same.reserve(kMaxHistorySteps);
     same_w.reserve(kMaxHistorySteps);
@@ -122,10 +124,13 @@ struct Estimator::Impl {
   RingBuffer<LevelledSample, kMirrorHistory> buffer;
   std::vector<LevelledSample> window_scratch;  // a window that wraps (capacity fixed)
   std::vector<LevelledSample> relevel_scratch;
+  double last_turn_rate = 0.0;       // rad/s, of the last complete stride about the vertical
   std::vector<double> spread_scratch;
   RingBuffer<PendingStep> pending;  // heel strikes waiting for the samples that follow them
   RingBuffer<DoneStep> done;        // the last kMaxHistorySteps steps' raw directions
   RingBuffer<StepEvent> out;        // events not yet polled
+  RingBuffer<double> axis_offsets;   // deg, palm estimates from their nearest screen axis
+  std::vector<double> offset_scratch;  // their median (capacity reserved)
   std::vector<Vec3> same;              // median filter scratch (capacity kMaxHistorySteps)
   std::vector<double> same_w;         // their strengths (capacity kMaxHistorySteps)
   std::vector<double> median_scratch;  // median_direction scratch (capacity kMaxHistorySteps)
@@ -163,6 +168,8 @@ struct Estimator::Impl {
     buffer.clear();
     pending.clear();
     done.clear();
+    axis_offsets.clear();
+    last_turn_rate = 0.0;
     last_dropped_t = -1e300;
     previous_world.reset();
     strikes = 0;
@@ -322,6 +329,7 @@ struct Estimator::Impl {
       const Quat rel = q1 * q0.conjugate();  // levelled frame
       const double yaw = 2.0 * std::atan2(rel.z(), rel.w());
       const double rate = std::abs(std::remainder(yaw, 2.0 * 3.14159265358979)) / (2.0 * period);
+      last_turn_rate = rate;
       if (rate > settings.local.max_turn_rate) {
         usable = false;
         e.flags |= kStepTurning;
@@ -471,14 +479,19 @@ struct Estimator::Impl {
     return std::max(settings.local.sigma_floor_deg, settings.local.sigma_per_spread * *mid);
   }
 
-  // Palm prior: a phone held in the palm is looked at, so it is held square to the walk, one of
-  // its screen axes (+-x, +-y; on the corpus +y) near the walking direction. Pull the estimate
-  // toward the nearest levelled screen axis when it lies within the gate. The sign stays the
-  // estimate's (walking backward still reverses it).
-  Vec3 apply_axis_prior(const Vec3& axis, const Vec3& gravity_dir) const {
-    const double w = settings.local.palm_axis_prior;
-    const double gate = settings.local.palm_axis_gate_deg;
-    if (w <= 0.0) return axis;
+  // Palm prior: a phone held in the palm is looked at, so it is mostly held square to the walk,
+  // one of its screen axes (+-x, +-y; on the corpus +y) near the walking direction. Pull the
+  // estimate toward the nearest levelled screen axis when it lies within the gate, but only
+  //  - while this walk's estimates sit near that axis: the median signed angle of the last
+  //    palm_axis_hold_steps estimates from it is within palm_axis_hold_deg (a phone held 15 deg
+  //    or more off square gives estimates that far off, and keeps them);
+  //  - by less in turns (the axis leads the walk there; the device-y baseline's error on Inria
+  //    is ~1.8 times its straight-walking error): the weight fades to 0 at palm_axis_turn_rate.
+  // The sign stays the estimate's (walking backward still reverses it). docs/accuracy.md,
+  // "Palm screen-axis prior".
+  Vec3 apply_axis_prior(const Vec3& axis, const Vec3& gravity_dir) {
+    const LocalDirectionSettings& ls = settings.local;
+    if (ls.palm_axis_prior <= 0.0) return axis;
     Vec3 best = Vec3::Zero();
     double best_dot = -2.0;
     const Vec3 axes[4] = {Vec3(1, 0, 0), Vec3(0, 1, 0), Vec3(-1, 0, 0), Vec3(0, -1, 0)};
@@ -489,7 +502,24 @@ struct Estimator::Impl {
       const double c = h.dot(axis);
       if (c > best_dot) { best_dot = c; best = h; }
     }
-    if (best_dot < std::cos(gate * kPi / 180.0)) return axis;
+    if (best_dot < -1.0) return axis;  // the phone lies on its side: no screen axis is level
+    if (ls.palm_axis_hold_deg < ls.palm_axis_gate_deg) {
+      const double off_deg =
+          std::atan2(best.cross(axis).dot(gravity_dir), best.dot(axis)) * 180.0 / kPi;
+      axis_offsets.push_back(off_deg);
+      // Until the ring is full the evidence is too little (and the walk's first estimates are
+      // still converging: waiting for half of it let a phone held 15 deg off through).
+      if (!axis_offsets.full()) return axis;
+      offset_scratch.assign(axis_offsets.begin(), axis_offsets.end());  // capacity reserved
+      const auto mid = offset_scratch.begin() + static_cast<std::ptrdiff_t>(offset_scratch.size() / 2);
+      std::nth_element(offset_scratch.begin(), mid, offset_scratch.end());
+      if (std::abs(*mid) > ls.palm_axis_hold_deg) return axis;
+    }
+    if (best_dot < std::cos(ls.palm_axis_gate_deg * kPi / 180.0)) return axis;
+    double w = ls.palm_axis_prior;
+    if (ls.palm_axis_turn_rate > 0.0)
+      w *= std::clamp(1.0 - last_turn_rate / ls.palm_axis_turn_rate, 0.0, 1.0);
+    if (w <= 0.0) return axis;
     const Vec3 m = (1.0 - w) * axis + w * best;
     return m.norm() > 1e-9 ? Vec3(m.normalized()) : axis;
   }

@@ -29,13 +29,13 @@ Result run(const Trace& trace, const EstimatorSettings& s) {
   return {eval::median(err), eval::median(from_y)};
 }
 
-Trace palm_walk(double yaw_deg) {
+Trace palm_walk(double yaw_deg, double duration_s = 40.0) {
   sim::SimSettings s;
   s.seed = 5;
   s.placement = Placement::palm;
   s.phone_pitch_deg = 30.0;
   s.phone_yaw_deg = yaw_deg;
-  s.duration_s = 40.0;
+  s.duration_s = duration_s;
   return sim::simulate(s);
 }
 
@@ -46,20 +46,48 @@ EstimatorSettings palm_settings(double prior) {
   return s;
 }
 
-TEST(PalmAxisPrior, OffByDefault) { EXPECT_EQ(EstimatorSettings{}.local.palm_axis_prior, 0.0); }
+TEST(PalmAxisPrior, OnByDefaultWithTheEvidenceTest) {
+  const LocalDirectionSettings s;
+  EXPECT_EQ(s.palm_axis_prior, 1.0);
+  EXPECT_LT(s.palm_axis_hold_deg, s.palm_axis_gate_deg);  // the walk's own evidence is consulted
+}
 
-TEST(PalmAxisPrior, SnapsToTheScreenAxisWithinTheGate) {
-  // Held 15 deg off square: without the prior the estimate follows the walk, with it the
-  // estimate is the phone's +y axis (and so 15 deg off the walk).
-  const Trace trace = palm_walk(15.0);
+// Without the evidence test and the fading in turns: the plain pull of session 2.
+EstimatorSettings unconditional(double prior) {
+  EstimatorSettings s = palm_settings(prior);
+  s.local.palm_axis_hold_deg = s.local.palm_axis_gate_deg;
+  s.local.palm_axis_turn_rate = 0.0;
+  return s;
+}
+
+TEST(PalmAxisPrior, SnapsAPhoneHeldNearlySquare) {
+  // Held 4 deg off square: the estimates sit within palm_axis_hold_deg of +y, so once
+  // palm_axis_hold_steps estimates are in (~25 s), the estimate is the axis: most of a 90 s walk.
+  const Trace trace = palm_walk(4.0, 90.0);
   const Result free = run(trace, palm_settings(0.0));
   const Result snapped = run(trace, palm_settings(1.0));
   EXPECT_LT(free.error_deg, 8.0);
+  EXPECT_LT(snapped.from_y_deg, 1.0);
+  EXPECT_GT(free.from_y_deg, snapped.from_y_deg + 1.5);
+  EXPECT_NEAR(snapped.error_deg, 4.0, 3.0);
+}
+
+TEST(PalmAxisPrior, LeavesAPhoneHeldOffSquareToItsEstimate) {
+  // Held 15 deg off square: the walk's estimates say so (their median is ~15 deg from +y, beyond
+  // palm_axis_hold_deg), so the default keeps the estimate, which follows the walk ...
+  const Trace trace = palm_walk(15.0);
+  const Result free = run(trace, palm_settings(0.0));
+  const Result by_default = run(trace, palm_settings(1.0));
+  EXPECT_LT(free.error_deg, 8.0);
   EXPECT_GT(free.from_y_deg, 8.0);
+  EXPECT_NEAR(by_default.error_deg, free.error_deg, 1.0);
+  EXPECT_GT(by_default.from_y_deg, 8.0);
+  // ... where the unconditional pull takes the phone's +y axis (and so is 15 deg off the walk).
+  const Result snapped = run(trace, unconditional(1.0));
   EXPECT_LT(snapped.from_y_deg, 1.0);
   EXPECT_NEAR(snapped.error_deg, 15.0, 4.0);
   // Half the pull: in between.
-  const Result half = run(trace, palm_settings(0.5));
+  const Result half = run(trace, unconditional(0.5));
   EXPECT_LT(half.from_y_deg, free.from_y_deg - 3.0);
   EXPECT_GT(half.from_y_deg, snapped.from_y_deg + 3.0);
 }
@@ -69,7 +97,7 @@ TEST(PalmAxisPrior, LeavesAPhoneHeldFarOffSquareAlone) {
   // gate, so there is no pull.
   const Trace trace = palm_walk(45.0);
   const Result free = run(trace, palm_settings(0.0));
-  const Result prior = run(trace, palm_settings(1.0));
+  const Result prior = run(trace, unconditional(1.0));
   EXPECT_NEAR(prior.error_deg, free.error_deg, 1.0);
   EXPECT_LT(prior.error_deg, 10.0);
 }

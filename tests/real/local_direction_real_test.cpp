@@ -2,7 +2,6 @@
 // truth) and step detection on oxford-steps (foot switches). Label "real".
 #include <gtest/gtest.h>
 
-#include <iostream>
 #include <map>
 #include <mutex>
 
@@ -137,28 +136,15 @@ TEST(InriaLocalDirection, AutoPlacementKeepsTheTargets) {
   EXPECT_LE(stats(run, "ear").median, 20.0);
 }
 
-// ---- targets not met yet: regression guards at the level reached (docs/accuracy.md) --------
-// Each fails if the estimator gets worse than the guard (the level measured when it was written);
-// the issue's target is printed, and recorded as a test property, until it is met and the guard
-// becomes the target.
-
-void target_or_guard(const char* what, double measured, double target, double guard) {
-  ::testing::Test::RecordProperty(std::string(what) + "_measured", std::to_string(measured));
-  ::testing::Test::RecordProperty(std::string(what) + "_target", std::to_string(target));
-  if (measured > target)
-    std::cout << "TARGET NOT MET (issue 2): " << what << " = " << measured << ", target <= "
-              << target << "; regression guard <= " << guard << '\n';
-  EXPECT_LE(measured, guard) << what << " regressed";
-}
-
-TEST(InriaLocalDirectionNotYetMet, PalmMedian) {
+TEST(InriaLocalDirection, PalmMedianAndStraightRows) {
   WALKCOMPASS_REQUIRE_CORPUS("inria-attitude");
+  // Met since the evidence-gated screen-axis prior (11.8 and 7.2 when written; 12.6 and 9.2
+  // without it, docs/accuracy.md "Palm screen-axis prior").
   const auto& s = stats(run_dataset("inria-attitude", true), "palm");
-  target_or_guard("palm_median_deg", s.median, 12.0, 13.0);
-  target_or_guard("palm_straight_median_deg", s.median_straight, 8.0, 9.8);
+  EXPECT_LE(s.median, 12.0);
+  EXPECT_LE(s.median_straight, 8.0);
   EXPECT_LE(s.flip_share, 0.05);
 }
-
 
 }  // namespace
 }  // namespace walkcompass

@@ -22,8 +22,10 @@ void add_estimator_options(CLI::App& cmd, EstimatorOptions& o) {
       ->capture_default_str();
   cmd.add_option("--palm-axis-prior", o.palm_axis_prior,
                  "0..1: in the palm, pull the walking direction toward the phone's nearest\n"
-                 "screen axis when it is within 40 deg (for users who look at the screen and\n"
-                 "hold the phone square; 0 = the phone may be held any way)")
+                 "screen axis (within 40 deg) while the walk's own estimates say the phone is\n"
+                 "held square (their median within 10 deg of that axis over the last 40 steps),\n"
+                 "less in turns (none at 0.5 rad/s); a phone held further off square keeps its\n"
+                 "estimate. 0 = no prior at all")
       ->check(CLI::Range(0.0, 1.0))
       ->capture_default_str();
   cmd.add_option("--anchor", o.anchor,

@@ -16,7 +16,7 @@ struct EstimatorOptions {
   std::string method = "hwa";
   std::string placement = "auto";
   std::string anchor = "auto";
-  double palm_axis_prior = 0.0;
+  double palm_axis_prior = LocalDirectionSettings{}.palm_axis_prior;
   std::string north = "tracking";
   /// Offline: north smoothed forward and backward over the whole recording (reads it whole).
   bool smooth = false;
