@@ -2,6 +2,7 @@
 #include "csv.hpp"
 
 #include <algorithm>
+#include <bit>
 #include <cerrno>
 #include <charconv>
 #include <cmath>
@@ -70,17 +71,139 @@ std::string describe_header(const std::vector<std::string_view>& columns,
 
 }  // namespace
 
-bool parse_double(std::string_view text, double& out) noexcept {
-  text = trim(text);
-  if (!text.empty() && text.front() == '+') text.remove_prefix(1);
-  if (text.empty()) return false;
-  const char* first = text.data();
-  const char* last = first + text.size();
+namespace {
+
+/// 10^k, exact as doubles up to 10^22; parse_plain_decimal needs k <= 19.
+constexpr double kPow10[] = {1e0,  1e1,  1e2,  1e3,  1e4,  1e5,  1e6,  1e7,  1e8,  1e9,
+                             1e10, 1e11, 1e12, 1e13, 1e14, 1e15, 1e16, 1e17, 1e18, 1e19};
+/// The same as integers.
+constexpr std::uint64_t kPow10Int[] = {
+    1,           10,           100,           1000,           10000,           100000,
+    1000000,     10000000,     100000000,     1000000000,     10000000000,     100000000000,
+    1000000000000, 10000000000000, 100000000000000, 1000000000000000, 10000000000000000,
+    100000000000000000, 1000000000000000000, 10000000000000000000U};
+/// At most this many digits: their integer fits a uint64_t (10^19 - 1 < 2^64).
+constexpr int kMaxPlainDigits = 19;
+/// Integers up to 2^53 are exact doubles.
+constexpr std::uint64_t kMaxExactInteger = std::uint64_t{1} << 53;
+
+/// The decimal with digits m (<= 2^53) and k (<= 19) of them after the point. m and 10^k are
+/// exact doubles, so the quotient, one IEEE division, is the decimal's value correctly rounded
+/// (to nearest, ties to even, as std::from_chars); the sign is exact too.
+double plain_value(std::uint64_t m, std::ptrdiff_t k, bool negative) noexcept {
+  const double v = static_cast<double>(m) / kPow10[k];
+  return negative ? -v : v;
+}
+
+constexpr bool is_digit(char c) noexcept { return static_cast<unsigned char>(c - '0') < 10; }
+
+// ---- eight digits at a time (in a 64-bit word as loaded from memory, the first character in
+// the lowest byte: little-endian only) ----
+
+constexpr std::uint64_t kEveryByte = 0x0101010101010101;  // times a byte: that byte 8 times
+
+std::uint64_t load8(const char* p) noexcept {
+  std::uint64_t w = 0;
+  std::memcpy(&w, p, 8);
+  return w;
+}
+
+/// The integer of the 8 ASCII digits of `w`: three multiplications instead of eight
+/// (fast_float's parse_eight_digits_unrolled).
+constexpr std::uint64_t eight_digits(std::uint64_t w) noexcept {
+  constexpr std::uint64_t kMask = 0x000000FF000000FF;
+  constexpr std::uint64_t kMul1 = 100 + (std::uint64_t{1000000} << 32);
+  constexpr std::uint64_t kMul2 = 1 + (std::uint64_t{10000} << 32);
+  w -= '0' * kEveryByte;
+  w = w * 10 + (w >> 8);  // pairs of digits
+  return (((w & kMask) * kMul1) + (((w >> 16) & kMask) * kMul2)) >> 32;
+}
+
+/// How many bytes of `w` are digits before the first other byte: 0..8.
+int leading_digit_count(std::uint64_t w) noexcept {
+  const std::uint64_t x = w ^ ('0' * kEveryByte);  // digits -> 0..9, other bytes -> other values
+  // Bit 7 of each byte that is >= 10 (no carries between the bytes).
+  const std::uint64_t other =
+      (((x & (0x7F * kEveryByte)) + (0x76 * kEveryByte)) | x) & (0x80 * kEveryByte);
+  return std::countr_zero(other) / 8;  // 64 / 8 when all are digits
+}
+
+/// The integer of the first n (1..8) digits of `w`: they are moved to the top of the word with
+/// '0's below them ("000dddd"), then eight_digits().
+std::uint64_t leading_digits(std::uint64_t w, int n) noexcept {
+  const int shift = 8 * (8 - n);                              // 0..56
+  const std::uint64_t below = ~(~std::uint64_t{0} << shift);  // the bytes shifted in
+  return eight_digits((w << shift) | (('0' * kEveryByte) & below));
+}
+
+/// The usual form, 1-7 digits '.' 1-15 digits (p after the sign, 24 bytes readable from it),
+/// in three 8-byte loads, the digit counts from masks and no branch on them: they change from
+/// one number to the next, and mispredicted branches on them cost more than the arithmetic.
+/// The end of the number, or nullptr for any other form.
+const char* eight_at_a_time(const char* p, bool negative, double& out) noexcept {
+  const std::uint64_t w0 = load8(p);
+  const int n0 = leading_digit_count(w0);  // digits before the point
+  if (n0 < 1 || n0 > 7 || p[n0] != '.') return nullptr;
+  const char* const fraction = p + n0 + 1;
+  const std::uint64_t w1 = load8(fraction);
+  const std::uint64_t w2 = load8(fraction + 8);
+  const int n1 = leading_digit_count(w1);
+  const int n2 = n1 == 8 ? leading_digit_count(w2) : 0;  // digits after the first 8
+  const int k = n1 + n2;                                 // digits after the point
+  if (n1 < 1 || n2 > 7 || n0 + k > kMaxPlainDigits) return nullptr;
+  // w2's digits, or 0 when there are none (a mask, not a branch; leading_digits needs n >= 1).
+  const std::uint64_t none = std::uint64_t{n2 > 0} - 1;  // all ones when n2 == 0
+  const std::uint64_t tail = leading_digits(w2, n2 > 0 ? n2 : 1) & ~none;
+  const std::uint64_t m =
+      leading_digits(w0, n0) * kPow10Int[k] + leading_digits(w1, n1) * kPow10Int[n2] + tail;
+  if (m > kMaxExactInteger) return nullptr;
+  out = plain_value(m, k, negative);
+  return fraction + k;
+}
+
+}  // namespace
+
+const char* parse_plain_decimal(const char* first, const char* last, double& out) noexcept {
+  const char* p = first;
+  const bool negative = p != last && *p == '-';
+  if (negative) ++p;
+  if constexpr (std::endian::native == std::endian::little) {
+    if (last - p >= 24) {
+      if (const char* end = eight_at_a_time(p, negative, out)) return end;
+    }
+  }
+  // Any other plain decimal, or near the end of the text: a digit at a time.
+  std::uint64_t m = 0;  // all the digits, the point left out (wraps past 19 digits: rejected)
+  const char* const digits = p;
+  while (p != last && is_digit(*p)) m = 10 * m + static_cast<std::uint64_t>(*p++ - '0');
+  const std::ptrdiff_t whole = p - digits;
+  if (whole == 0) return nullptr;  // ".5", "-", "inf", "nan", ...: for std::from_chars
+  std::ptrdiff_t k = 0;            // digits after the point
+  if (p != last && *p == '.') {
+    const char* const fraction = ++p;
+    while (p != last && is_digit(*p)) m = 10 * m + static_cast<std::uint64_t>(*p++ - '0');
+    k = p - fraction;
+    if (k == 0) return nullptr;  // "5.": for std::from_chars
+  }
+  if (whole + k > kMaxPlainDigits || m > kMaxExactInteger) return nullptr;
+  out = plain_value(m, k, negative);
+  return p;
+}
+
+bool parse_finite(const char* first, const char* last, double& out) noexcept {
+  if (parse_plain_decimal(first, last, out) == last) return true;  // finite by construction
   double v = 0.0;
   const auto [ptr, ec] = std::from_chars(first, last, v);
   if (ec != std::errc{} || ptr != last || !std::isfinite(v)) return false;
   out = v;
   return true;
+}
+
+bool parse_double(std::string_view text, double& out) noexcept {
+  text = trim(text);
+  if (!text.empty() && text.front() == '+') text.remove_prefix(1);
+  if (text.empty()) return false;
+  return parse_finite(text.data(), text.data() + text.size(), out);
 }
 
 void append_fixed(std::string& out, double v, int decimals) {
@@ -310,6 +433,49 @@ void CsvReader::split(std::string_view line) {
   }
 }
 
+CsvReader::Row CsvReader::next_numbers(double* out) {
+  if (scan_numbers(out)) return Row::numbers;
+  return next_row() ? Row::fields : Row::end;
+}
+
+bool CsvReader::scan_numbers(double* out) noexcept {
+  // Only file and string mode (the row must be in buf_), after the header (no BOM to strip),
+  // and not after a blank line (next_row reports it).
+  const std::size_t n = header_.size();
+  if (in_ != nullptr || n == 0 || line_no_ == 0 || pending_blank_ != 0) return false;
+  const char* const end = buf_.get() + end_;
+  const char* p = buf_.get() + pos_;
+  for (std::size_t i = 0; i < n; ++i) {
+    const bool last_field = i + 1 == n;
+    const char want = last_field ? '\n' : delim_;  // what must follow field i
+    // number(i): one leading '+' skipped, then the number (std::from_chars accepts a '-').
+    const char* const first = p != end && *p == '+' ? p + 1 : p;
+    const char* q = parse_plain_decimal(first, end, out[i]);
+    if (q != nullptr && q != end && last_field && *q == '\r' && q + 1 != end && q[1] == '\n')
+      ++q;  // "\r\n" line end: next_line() drops the '\r'
+    if (q == nullptr || q == end || *q != want) {
+      // Not a plain decimal ("1e-05", 20 digits, "nan", blanks, an empty field...) or not
+      // followed by the separator: std::from_chars over the whole field, as number() does.
+      // Blanks around a number or a decimal comma make it fail here; next_row() then trims
+      // them or reports the row, the usual way.
+      q = p;
+      while (q != end && *q != delim_ && *q != '\n') ++q;
+      if (q == end) return false;                       // the line is not all in buf_
+      if ((*q == '\n') != last_field) return false;     // too few or too many fields
+      const char* field_end = q;
+      if (last_field && field_end != p && field_end[-1] == '\r') --field_end;
+      if (p == field_end || !parse_finite(first, field_end, out[i])) return false;
+    }
+    p = q + 1;
+  }
+  pos_ = static_cast<std::size_t>(p - buf_.get());
+  ++line_no_;
+  ++rows_;
+  unterminated_ = false;
+  fields_.clear();  // field(i) and number(i) are not valid for this row
+  return true;
+}
+
 std::size_t CsvReader::read_header(const std::vector<std::string_view>& columns,
                                    std::initializer_list<std::size_t> allowed_counts) {
   std::vector<std::size_t> counts(allowed_counts);
@@ -408,11 +574,9 @@ double CsvReader::number(std::size_t i) const {
     if (decimal_comma_ && std::find(first, last, ',') != last) {
       std::string dotted(first, last);
       std::replace(dotted.begin(), dotted.end(), ',', '.');
-      const auto [ptr, ec] = std::from_chars(dotted.data(), dotted.data() + dotted.size(), v);
-      if (ec == std::errc{} && ptr == dotted.data() + dotted.size() && std::isfinite(v)) return v;
-    } else {
-      const auto [ptr, ec] = std::from_chars(first, last, v);
-      if (ec == std::errc{} && ptr == last && std::isfinite(v)) return v;
+      if (parse_finite(dotted.data(), dotted.data() + dotted.size(), v)) return v;
+    } else if (parse_finite(first, last, v)) {
+      return v;
     }
   }
   std::string reason, message;
@@ -449,10 +613,14 @@ SampleReader::SampleReader(CsvReader reader, SensorKind kind, InputSummary& summ
 }
 
 bool SampleReader::next(SensorSample& s) {
-  while (csv_.next_row()) {
+  double parsed[4];  // t, x, y, z of a row next_numbers() parsed
+  for (;;) {
+    const CsvReader::Row row = csv_.next_numbers(parsed);
+    if (row == CsvReader::Row::end) break;
+    const bool fast = row == CsvReader::Row::numbers;
     try {
       s.kind = kind_;
-      s.t = csv_.number(0);
+      s.t = fast ? parsed[0] : csv_.number(0);
       if (have_last_ && s.t < last_t_ - log_.summary().gap_s && !backwards_) {
         backwards_ = true;  // warned once per jump
         log_.summary().warnings.push_back(
@@ -462,7 +630,10 @@ bool SampleReader::next(SensorSample& s) {
             "): the rows until it passes the last good time are rejected");
       }
       check_time_order(csv_, s.t, last_t_, have_last_, /*allow_equal=*/false);
-      s.v = Vec3(csv_.number(1), csv_.number(2), csv_.number(3));
+      // (Which bad field of a row is reported: the compiler's order of evaluating these
+      // arguments, as it has always been.)
+      s.v = fast ? Vec3(parsed[1], parsed[2], parsed[3])
+                 : Vec3(csv_.number(1), csv_.number(2), csv_.number(3));
     } catch (const RowError& e) {
       log_.reject(e, csv_.unterminated());
       continue;

@@ -69,6 +69,22 @@ void classify_bad_number(std::string_view text, std::string_view what, std::stri
 /// '+' accepted). False when the text is not exactly one finite number.
 [[nodiscard]] bool parse_double(std::string_view text, double& out) noexcept;
 
+/// std::from_chars (general format) over exactly [first, last): true when it reads all of it and
+/// the value is finite (then `out` is set). Bit for bit the same result, but plain decimals take
+/// parse_plain_decimal (several times faster).
+[[nodiscard]] bool parse_finite(const char* first, const char* last, double& out) noexcept;
+
+/// The fast path of the number parsing (Clinger's, 1990): a plain decimal at the start of
+/// [first, last) -- an optional '-', one or more digits, optionally a '.' and one or more
+/// digits, no exponent -- of at most 19 digits (leading zeros included) whose digits form an
+/// integer m <= 2^53. Then m and 10^k (k = digits after the point, <= 19 < 22) are exact doubles
+/// and m / 10^k, one correctly rounded IEEE division, is the correctly rounded value of the
+/// text: bit for bit what std::from_chars returns (also -0.0 for "-0.0"). Returns the end of the
+/// number (the caller checks what follows it: "1.5e3" stops at the 'e'), or nullptr when the
+/// text does not start with such a number (the caller then asks std::from_chars).
+[[nodiscard]] const char* parse_plain_decimal(const char* first, const char* last,
+                                              double& out) noexcept;
+
 /// Appends a number, locale-independent: fixed with `decimals` decimals; like printf "%.Ng" with
 /// N = `significant`; or the shortest text that reads back to the same double.
 void append_fixed(std::string& out, double v, int decimals);
@@ -98,6 +114,14 @@ class CsvReader {
   /// many fields as the header is a bad row: with a log attached (set_log) bad rows are counted
   /// there and skipped (or thrown when it is strict); without one they throw RowError.
   bool next_row();
+  /// What next_numbers() found.
+  enum class Row { end, numbers, fields };
+  /// next_row() for files of numbers (the t,x,y,z sensor files), without splitting the line:
+  /// when every field of the next row is a number that number(i) accepts, they are stored in
+  /// out[0..columns()) and Row::numbers is returned (field() and number() are not valid for
+  /// that row). Otherwise it is next_row(): Row::fields (read the row with field(), number(),
+  /// which give the same errors as always) or Row::end.
+  Row next_numbers(double* out);
   /// Counts the bad rows next_row() meets in `log` (nullptr: throw them).
   void set_log(RowLog* log) noexcept { log_ = log; }
   /// Fields are separated by `delim` (default ','); `decimal_comma`: numbers are written with a
@@ -134,6 +158,10 @@ class CsvReader {
   /// Next raw line without its terminator ('\n', "\r\n") and, on line 1, without a UTF-8 BOM.
   bool next_line(std::string_view& line);
   void split(std::string_view line);
+  /// next_numbers()'s one pass over a row in the buffer: true (the row consumed) when the row
+  /// is complete in the buffer and every field is a number number(i) would accept; false
+  /// (nothing consumed) for anything else, which next_row() then reads the usual way.
+  bool scan_numbers(double* out) noexcept;
 
   std::string name_;
   /// Refills buf_ from file_ keeping the unread bytes [pos_, end_). False at end of file.
