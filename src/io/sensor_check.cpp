@@ -27,8 +27,10 @@ SensorCheck::SensorCheck(SensorKind kind, double gap_s) : kind_(kind), gap_s_(ga
                                                       : INFINITY;
 }
 
-void SensorCheck::extreme(Extreme& e, double x, bool is_max) {
-  if (!e.set || (is_max ? x > e.value : x < e.value)) {
+// A template, defined here before its one caller: add() runs it six times per sample, inlined.
+template <bool kMax>
+void SensorCheck::extreme(Extreme& e, double x) noexcept {
+  if (!e.set || (kMax ? x > e.value : x < e.value)) {
     e = Extreme{x, 1, 1, 1, 1, true};
     return;
   }
@@ -77,8 +79,8 @@ void SensorCheck::add(double t, const Vec3& v) {
   have_last_ = true;
   if (std::isfinite(saturation_min_)) {
     for (int k = 0; k < 3; ++k) {
-      extreme(hi_[k], v[k], true);
-      extreme(lo_[k], v[k], false);
+      extreme<true>(hi_[k], v[k]);
+      extreme<false>(lo_[k], v[k]);
     }
   }
 }

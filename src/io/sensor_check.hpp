@@ -34,7 +34,10 @@ class SensorCheck {
     std::size_t samples = 0, runs = 0, run = 0, longest = 0;
     bool set = false;
   };
-  void extreme(Extreme& e, double x, bool is_max);
+  /// Follows the largest (kMax) or the smallest value: how often, and in how many runs of
+  /// consecutive samples, it recurs.
+  template <bool kMax>
+  static void extreme(Extreme& e, double x) noexcept;
 
   SensorKind kind_;
   double gap_s_;
