@@ -3,7 +3,7 @@
 # `walkcompass run` on a simulated 1-hour 100 Hz walk, and prints the table of docs/performance.md.
 #
 #   bash scripts/bench.sh            (environment: BUILD=build-release REPS=5 TRACE=/tmp/wc_1h
-#                                     RUNS=5; results kept in $BUILD/bench-results/)
+#                                     RUNS=5 PIN_CPU=0; results kept in $BUILD/bench-results/)
 #
 # Timings are CPU time of the benchmark thread (Google Benchmark's default), the fastest of REPS
 # randomly interleaved repetitions (on a shared machine the least disturbed one; medians are in
@@ -22,9 +22,15 @@ command -v python3 >/dev/null || { echo "bench.sh: python3 is needed for the tab
 cmake -S . -B "$BUILD" -DCMAKE_BUILD_TYPE=Release -DWALKCOMPASS_BUILD_BENCH=ON >&2
 cmake --build "$BUILD" -j"$(nproc)" --target walkcompass_bench walkcompass_read_bench walkcompass_cli >&2
 mkdir -p "$OUT"
+# Every timed process is pinned to one CPU (PIN_CPU, default 0) when taskset is there: unpinned,
+# runs on the shared 2-vCPU VM were bimodal (~30% slower at random, as the process moved between
+# CPUs), pinned they are not. Another process busy on the same CPU still slows them down: see
+# the load average in the table's first line.
+PIN=()
+command -v taskset >/dev/null && PIN=(taskset -c "${PIN_CPU:-0}")
 
 echo "--- benchmarks (${REPS} repetitions) ..." >&2
-"$BUILD/bench/walkcompass_bench" --benchmark_repetitions="$REPS" \
+"${PIN[@]}" "$BUILD/bench/walkcompass_bench" --benchmark_repetitions="$REPS" \
   --benchmark_report_aggregates_only=true --benchmark_enable_random_interleaving=true \
   --benchmark_out="$OUT/bench.json" --benchmark_out_format=json >"$OUT/bench.txt"
 
@@ -37,9 +43,9 @@ time_best() {
   local best="" line
   for ((i = 0; i < RUNS; ++i)); do
     if [[ -x /usr/bin/time ]]; then
-      line=$(/usr/bin/time -f '%e %U %S %M' "$@" 2>&1 >/dev/null | tail -n 1)
+      line=$(/usr/bin/time -f '%e %U %S %M' "${PIN[@]}" "$@" 2>&1 >/dev/null | tail -n 1)
     else
-      line="$( { TIMEFORMAT='%R %U %S'; time "$@" >/dev/null 2>&1; } 2>&1 ) 0"
+      line="$( { TIMEFORMAT='%R %U %S'; time "${PIN[@]}" "$@" >/dev/null 2>&1; } 2>&1 ) 0"
     fi
     if [[ -z $best ]] || awk -v a="${line%% *}" -v b="${best%% *}" 'BEGIN{exit !(a<b)}'; then
       best=$line
@@ -49,7 +55,7 @@ time_best() {
 }
 time_best "$BUILD/walkcompass" run "$TRACE" -o /dev/null >"$OUT/run_time.txt"
 time_best "$BUILD/bench/walkcompass_read_bench" "$TRACE" >"$OUT/read_time.txt"
-"$BUILD/bench/walkcompass_read_bench" "$TRACE" --estimate --repeat "$RUNS" >"$OUT/stages.txt"
+"${PIN[@]}" "$BUILD/bench/walkcompass_read_bench" "$TRACE" --estimate --repeat "$RUNS" >"$OUT/stages.txt"
 du -sb "$TRACE" | cut -f1 >"$OUT/trace_bytes.txt"
 
 python3 - "$OUT" <<'EOF'
