@@ -592,9 +592,7 @@ std::string fmt_seconds(double s) {
   return out + " s";
 }
 
-void check_time_order(const CsvReader& r, double t, double last_t, bool have_last,
-                      bool allow_equal) {
-  if (!have_last || t > last_t || (allow_equal && t == last_t)) return;
+void time_order_error(const CsvReader& r, double t, double last_t) {
   char prev[64];
   char cur[64];
   const auto p = std::to_chars(prev, prev + sizeof prev, last_t);

@@ -210,11 +210,16 @@ class SampleReader {
   bool backwards_ = false;  // inside a run of rows before a backward clock jump was caught up
 };
 
+/// Throws the RowError of check_time_order (t <= last_t).
+[[noreturn]] void time_order_error(const CsvReader& r, double t, double last_t);
 /// Throws RowError (at the reader's current line) when t < previous t ("time goes backwards")
 /// or t == previous t and `allow_equal` is false ("duplicated timestamp"). Leaves last_t alone:
-/// the caller sets it when the row is used.
-void check_time_order(const CsvReader& r, double t, double last_t, bool have_last,
-                      bool allow_equal);
+/// the caller sets it when the row is used. (Inline: once per row.)
+inline void check_time_order(const CsvReader& r, double t, double last_t, bool have_last,
+                             bool allow_equal) {
+  if (!have_last || t > last_t || (allow_equal && t == last_t)) return;
+  time_order_error(r, t, last_t);
+}
 /// "1.5 s" (6 significant digits), for messages.
 [[nodiscard]] std::string fmt_seconds(double s);
 
