@@ -56,6 +56,9 @@ each_dir() {  # each_dir TARGET GLOB...: pack every existing directory
 }
 
 each_dir trace_dir data/sample data/fixtures/* fuzz/seeds/trace_dir/*
+for f in data/sample/*.csv data/fixtures/*/{accelerometer,gyroscope,magnetometer}.csv; do
+  [[ -f $f ]] && single csv_rows "$f"
+done
 for d in data/sample data/fixtures/*; do [[ -f $d/meta.json ]] && single meta "$d/meta.json" 1000; done
 printf '{}' >"$out/meta/empty"
 each_dir phyphox fuzz/seeds/phyphox/* "$shared"/phyphox/*
