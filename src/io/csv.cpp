@@ -4,6 +4,7 @@
 #include <algorithm>
 #include <bit>
 #include <cerrno>
+#include <cfloat>
 #include <charconv>
 #include <cmath>
 #include <cstring>
@@ -82,6 +83,9 @@ constexpr std::uint64_t kPow10Int[] = {
     1000000,     10000000,     100000000,     1000000000,     10000000000,     100000000000,
     1000000000000, 10000000000000, 100000000000000, 1000000000000000, 10000000000000000,
     100000000000000000, 1000000000000000000, 10000000000000000000U};
+/// Clinger's rule needs double arithmetic rounded to double (SSE2, not the x87's extended
+/// precision); elsewhere every number goes to std::from_chars.
+constexpr bool kDoubleArithmetic = FLT_EVAL_METHOD == 0;
 /// At most this many digits: their integer fits a uint64_t (10^19 - 1 < 2^64).
 constexpr int kMaxPlainDigits = 19;
 /// Integers up to 2^53 are exact doubles.
@@ -164,6 +168,7 @@ const char* eight_at_a_time(const char* p, bool negative, double& out) noexcept 
 }  // namespace
 
 const char* parse_plain_decimal(const char* first, const char* last, double& out) noexcept {
+  if constexpr (!kDoubleArithmetic) return nullptr;
   const char* p = first;
   const bool negative = p != last && *p == '-';
   if (negative) ++p;
