@@ -37,7 +37,7 @@ class Estimator {
   void set_step_observer(StepObserver observer);
 
   /// The placement classifier's current features (diagnostics).
-  [[nodiscard]] const PlacementFeatures& placement_features() const noexcept;
+  [[nodiscard]] PlacementFeatures placement_features() const noexcept;
 
   [[nodiscard]] std::size_t rejected_samples() const noexcept;
   /// Times the state was reset because a sensor's samples stopped for longer than

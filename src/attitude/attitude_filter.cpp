@@ -63,6 +63,7 @@ void AttitudeFilter::reset() {
   q_ = Quat::Identity();
   bias_.setZero();
   last_rate_.setZero();
+  correction_.setZero();
   have_gyro_ = false;
   initialised_ = false;
   unnormalised_steps_ = 0;
@@ -73,12 +74,14 @@ void AttitudeFilter::update_gyroscope(double t, const Vec3& rate) {
     const double dt = t - last_gyro_t_;
     if (dt > 0.0 && dt <= s_.max_dt && initialised_) {
       // Trapezoidal rate over the interval; body-frame rates: q <- q * exp(w dt).
+      // The accelerometer's pending correction rides on the same rotation (Mahony's usual form):
+      // one exponential and one quaternion product per sample pair instead of two.
       const Vec3 w = 0.5 * (rate + last_rate_) - bias_;
-      q_ = q_ * exp_rotation(w * dt);
-      // The product of unit quaternions leaves |q| within ~1e-16 of 1: the accelerometer step
-      // that normally follows renormalises it, so this one only does when several gyroscope
-      // samples come in a row (a faster gyroscope, or none of the accelerometer). One Newton
-      // step less per sample pair on the attitude's serial dependency chain (docs/performance.md).
+      q_ = q_ * exp_rotation(w * dt + correction_);
+      correction_.setZero();
+      // The product of unit quaternions leaves |q| within ~1e-16 of 1, so it is renormalised
+      // every few steps only: a Newton step less per sample on the attitude's serial dependency
+      // chain (docs/performance.md; unit test: |q| stays within 1e-14 of 1).
       if (++unnormalised_steps_ >= kMaxUnnormalisedSteps) {
         q_ = renormalised(q_);
         unnormalised_steps_ = 0;
@@ -114,8 +117,18 @@ void AttitudeFilter::update_accelerometer(double t, const Vec3& specific_force) 
   const double weight = 1.0 / (1.0 + deviation * deviation);
   double gain = (t - first_t_ < s_.initial_time) ? s_.initial_gain : s_.gain;
   if (!have_gyro_) gain = std::max(gain, s_.accel_only_gain);  // nothing else to follow
-  q_ = renormalised(q_ * exp_rotation(gain * weight * dt * error));
-  unnormalised_steps_ = 0;
+  const Vec3 correction = gain * weight * dt * error;  // rad, rotation vector, device frame
+  if (!have_gyro_ || !correction_.isZero(0.0)) {
+    // No gyroscope to carry it, or the last correction is still waiting (no gyroscope sample
+    // since the previous accelerometer sample: a gap, or a slower gyroscope): apply now.
+    q_ = renormalised(q_ * exp_rotation(correction_ + correction));
+    correction_.setZero();
+    unnormalised_steps_ = 0;
+  } else {
+    // Deferred to the next gyroscope step (~1 sample later; the correction is below 6 mrad per
+    // sample after the first second, so the delay is far under the filter's 2 s time constant).
+    correction_ = correction;
+  }
   if (have_gyro_) {
     bias_ -= s_.integral_gain * weight * dt * error;
     for (int i = 0; i < 3; ++i) bias_[i] = std::clamp(bias_[i], -s_.max_bias, s_.max_bias);

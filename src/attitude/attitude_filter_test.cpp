@@ -179,8 +179,14 @@ TEST(AttitudeFilter, AccelerometerGapCorrectsByAtMostMaxDt) {
   ASSERT_LT(angle_between(f.up_in_device(), Vec3::UnitZ()), 1e-12);
   const Quat tilt(Eigen::AngleAxisd(10.0 * kDeg, Vec3::UnitX()));
   f.update_accelerometer(12.0, static_reading(tilt));
+  // The correction rides on the next integrated gyroscope step (the first one after the gap only
+  // restarts the gyroscope's timing).
+  f.update_gyroscope(12.0, Vec3::Zero());
+  f.update_gyroscope(12.01, Vec3::Zero());
   const double moved = angle_between(f.up_in_device(), Vec3::UnitZ());
-  EXPECT_NEAR(moved, 0.5 * 0.2 * std::sin(10.0 * kDeg), 1e-9);
+  // (plus the bias the integral term learnt from the same reading, acting over that 0.01 s step:
+  // 0.02 x 0.2 x sin 10 deg x 0.01 = 7e-6 rad)
+  EXPECT_NEAR(moved, 0.5 * 0.2 * std::sin(10.0 * kDeg), 1e-5);
   // ... towards the measured up.
   EXPECT_LT(angle_between(f.up_in_device(), tilt.conjugate() * Vec3::UnitZ()), 10.0 * kDeg - 0.5 * moved);
 }
@@ -195,7 +201,27 @@ TEST(AttitudeFilter, ImpactReadingsAreDownWeighted) {
   }
   const Quat tilt(Eigen::AngleAxisd(10.0 * kDeg, Vec3::UnitX()));
   f.update_accelerometer(2.01, (kG + 3.0) * (tilt.conjugate() * Vec3::UnitZ()));
-  EXPECT_NEAR(angle_between(f.up_in_device(), Vec3::UnitZ()), 0.5 * 0.5 * 0.01 * std::sin(10.0 * kDeg), 1e-9);
+  EXPECT_LT(angle_between(f.up_in_device(), Vec3::UnitZ()), 1e-12);  // deferred ...
+  f.update_gyroscope(2.01, Vec3::Zero());                              // ... to the gyroscope step
+  // (plus the bias the integral term learnt, over the 0.01 s step: < 1e-6 rad)
+  EXPECT_NEAR(angle_between(f.up_in_device(), Vec3::UnitZ()), 0.5 * 0.5 * 0.01 * std::sin(10.0 * kDeg), 1e-6);
+}
+
+TEST(AttitudeFilter, CorrectionWaitsForTheGyroscopeAtMostOneAccelerometerSample) {
+  // A gyroscope that stops (its samples lost) must not leave the accelerometer's corrections
+  // pending: the next accelerometer sample applies the waiting one with its own.
+  AttitudeFilter f;
+  for (int k = 0; k <= 200; ++k) {
+    const double t = 0.01 * k;
+    f.update_gyroscope(t, Vec3::Zero());
+    f.update_accelerometer(t, Vec3(0.0, 0.0, kG));
+  }
+  const Quat tilt(Eigen::AngleAxisd(10.0 * kDeg, Vec3::UnitX()));
+  f.update_accelerometer(2.01, static_reading(tilt));
+  EXPECT_LT(angle_between(f.up_in_device(), Vec3::UnitZ()), 1e-12);
+  f.update_accelerometer(2.02, static_reading(tilt));
+  const double moved = angle_between(f.up_in_device(), Vec3::UnitZ());
+  EXPECT_NEAR(moved, 2.0 * 0.5 * 0.01 * std::sin(10.0 * kDeg), 1e-5);
 }
 
 TEST(AttitudeFilter, WithoutGyroscopeFollowsASlowTilt) {

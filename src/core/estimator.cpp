@@ -584,7 +584,7 @@ void Estimator::reset() {
   impl_->observer = std::move(observer);
 }
 void Estimator::set_step_observer(StepObserver observer) { impl_->observer = std::move(observer); }
-const PlacementFeatures& Estimator::placement_features() const noexcept {
+PlacementFeatures Estimator::placement_features() const noexcept {
   return impl_->classifier.features();
 }
 std::size_t Estimator::dropped_samples() const noexcept { return impl_->dropped_samples; }

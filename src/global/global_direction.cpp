@@ -373,8 +373,11 @@ struct GlobalDirection::Impl {
       have_comp = true;
     } else {
       const double dt = std::clamp(t - last_mag_t, 0.0, 1.0);
-      comp_alpha = wrap_pi(comp_alpha + std::min(dt / s.complementary_tau, 1.0) * wrap_pi(raw - comp_alpha));
-      if (s.source == NorthSource::tracking) track(raw, dt);
+      // Only the selected source's filter runs (north() reads no other).
+      if (s.source == NorthSource::complementary)
+        comp_alpha = wrap_pi(comp_alpha + std::min(dt / s.complementary_tau, 1.0) * wrap_pi(raw - comp_alpha));
+      else if (s.source == NorthSource::tracking)
+        track(raw, dt);
     }
     if (s.source == NorthSource::fusion ||
         (sink && (s.source == NorthSource::compass || s.source == NorthSource::complementary ||

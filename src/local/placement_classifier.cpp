@@ -25,7 +25,6 @@ void PlacementClassifier::update_accelerometer(double t, const Vec3& specific_fo
   }
   f_.up += a * (up - f_.up);
   accel_ms_ += a * (dev * dev - accel_ms_);
-  f_.accel_rms = std::sqrt(accel_ms_);
   f_.weight += dt;
 }
 
@@ -36,7 +35,6 @@ void PlacementClassifier::update_gyroscope(double t, const Vec3& rate) {
   if (!have_gyro_) gyro_ms_ = rate.squaredNorm();
   have_gyro_ = true;
   gyro_ms_ += a * (rate.squaredNorm() - gyro_ms_);
-  f_.gyro_rms = std::sqrt(gyro_ms_);
   gyro_weight_ += dt;
 }
 
@@ -47,7 +45,7 @@ void PlacementClassifier::update_heel_strike(double prominence) {
 PlacementDecision PlacementClassifier::decide() const {
   if (s_.forced != Placement::unknown) return {s_.forced, 1.0};
   if (f_.weight < 0.5 * s_.window) return {};
-  return decide(f_, s_);
+  return decide(features(), s_);
 }
 
 PlacementDecision PlacementClassifier::decide(const PlacementFeatures& f,

@@ -139,7 +139,7 @@ TEST(PlacementClassifier, FeaturesFromAStaticScreenUpPhone) {
     c.update_gyroscope(t, Vec3(0.4, 0.0, 0.0));
   }
   c.update_heel_strike(2.0);
-  const auto& f = c.features();
+  const auto f = c.features();
   EXPECT_NEAR(f.weight, 5.0, 1e-9);
   EXPECT_NEAR(f.up.z(), 1.0, 1e-12);
   EXPECT_NEAR(f.gyro_rms, 0.4, 1e-12);

@@ -30,7 +30,11 @@ class AttitudeFilter {
 
   /// Feed one gyroscope sample (rad/s) at time t (s): integrates the rotation since the last one.
   void update_gyroscope(double t, const Vec3& rate);
-  /// Feed one accelerometer sample (m/s^2, gravity included): corrects roll and pitch.
+  /// Feed one accelerometer sample (m/s^2, gravity included): corrects roll and pitch. With a
+  /// gyroscope, the correction rides on the next update_gyroscope() (Mahony's usual form: one
+  /// rotation per sample pair), so orientation() shows it one gyroscope sample later; without
+  /// one, or when no gyroscope sample came since the last accelerometer sample, it applies at
+  /// once.
   void update_accelerometer(double t, const Vec3& specific_force);
   void reset();
 
@@ -50,6 +54,9 @@ class AttitudeFilter {
   Quat q_ = Quat::Identity();
   Vec3 bias_ = Vec3::Zero();
   Vec3 last_rate_ = Vec3::Zero();
+  // rad, rotation vector (device frame): the last accelerometer correction, applied with the next
+  // gyroscope step (update_accelerometer).
+  Vec3 correction_ = Vec3::Zero();
   double last_gyro_t_ = 0.0;
   double last_accel_t_ = 0.0;
   double first_t_ = 0.0;

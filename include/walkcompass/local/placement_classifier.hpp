@@ -7,6 +7,8 @@
 // on the other (docs/accuracy.md, "Placement").
 #pragma once
 
+#include <cmath>
+
 #include "walkcompass/settings.hpp"
 
 namespace walkcompass {
@@ -32,7 +34,14 @@ class PlacementClassifier {
   void update_heel_strike(double prominence);
   void reset();
 
-  [[nodiscard]] const PlacementFeatures& features() const noexcept { return f_; }
+  /// The current features (the RMS values are taken from their running mean squares here, not
+  /// at every sample: the square roots are needed a few times a second).
+  [[nodiscard]] PlacementFeatures features() const noexcept {
+    PlacementFeatures f = f_;
+    f.accel_rms = std::sqrt(accel_ms_);
+    f.gyro_rms = have_gyro_ ? std::sqrt(gyro_ms_) : 0.0;
+    return f;
+  }
   [[nodiscard]] PlacementDecision decide() const;
   /// The rules alone, on given features (for tests and analysis).
   [[nodiscard]] static PlacementDecision decide(const PlacementFeatures& f,
