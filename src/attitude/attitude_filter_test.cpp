@@ -168,14 +168,19 @@ TEST(AttitudeFilter, GyroscopeGapLongerThanMaxDtIsNotIntegrated) {
   EXPECT_NEAR(std::atan2(x.y(), x.x()), 1.5, 1e-9);
 }
 
-TEST(AttitudeFilter, AccelerometerGapCorrectsByAtMostMaxDt) {
-  // After a 10 s accelerometer gap a single 10 deg-off reading moves up by gain * max_dt * sin.
-  AttitudeFilter f;  // gain 0.5, max_dt 0.2
+// Two seconds at rest, level, gyroscope and accelerometer at 100 Hz (the last samples at t = 2 s).
+void settle_level(AttitudeFilter& f) {
   for (int k = 0; k <= 200; ++k) {
     const double t = 0.01 * k;
     f.update_gyroscope(t, Vec3::Zero());
     f.update_accelerometer(t, Vec3(0.0, 0.0, kG));
   }
+}
+
+TEST(AttitudeFilter, AccelerometerGapCorrectsByAtMostMaxDt) {
+  // After a 10 s accelerometer gap a single 10 deg-off reading moves up by gain * max_dt * sin.
+  AttitudeFilter f;  // gain 0.5, max_dt 0.2
+  settle_level(f);
   ASSERT_LT(angle_between(f.up_in_device(), Vec3::UnitZ()), 1e-12);
   const Quat tilt(Eigen::AngleAxisd(10.0 * kDeg, Vec3::UnitX()));
   f.update_accelerometer(12.0, static_reading(tilt));
@@ -194,11 +199,7 @@ TEST(AttitudeFilter, AccelerometerGapCorrectsByAtMostMaxDt) {
 TEST(AttitudeFilter, ImpactReadingsAreDownWeighted) {
   // Same 10 deg-off reading, but with a norm of 1 g + accel_rejection: weight 1/2.
   AttitudeFilter f;
-  for (int k = 0; k <= 200; ++k) {
-    const double t = 0.01 * k;
-    f.update_gyroscope(t, Vec3::Zero());
-    f.update_accelerometer(t, Vec3(0.0, 0.0, kG));
-  }
+  settle_level(f);
   const Quat tilt(Eigen::AngleAxisd(10.0 * kDeg, Vec3::UnitX()));
   f.update_accelerometer(2.01, (kG + 3.0) * (tilt.conjugate() * Vec3::UnitZ()));
   EXPECT_LT(angle_between(f.up_in_device(), Vec3::UnitZ()), 1e-12);  // deferred ...
@@ -211,11 +212,7 @@ TEST(AttitudeFilter, CorrectionWaitsForTheGyroscopeAtMostOneAccelerometerSample)
   // A gyroscope that stops (its samples lost) must not leave the accelerometer's corrections
   // pending: the next accelerometer sample applies the waiting one with its own.
   AttitudeFilter f;
-  for (int k = 0; k <= 200; ++k) {
-    const double t = 0.01 * k;
-    f.update_gyroscope(t, Vec3::Zero());
-    f.update_accelerometer(t, Vec3(0.0, 0.0, kG));
-  }
+  settle_level(f);
   const Quat tilt(Eigen::AngleAxisd(10.0 * kDeg, Vec3::UnitX()));
   f.update_accelerometer(2.01, static_reading(tilt));
   EXPECT_LT(angle_between(f.up_in_device(), Vec3::UnitZ()), 1e-12);
