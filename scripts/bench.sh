@@ -36,7 +36,7 @@ echo "--- benchmarks (${REPS} repetitions) ..." >&2
 
 echo "--- end to end on a simulated 1-hour 100 Hz walk (${TRACE}) ..." >&2
 if [[ ! -f "$TRACE/accelerometer.csv" ]]; then
-  "$BUILD/walkcompass" simulate -o "$TRACE" --duration 3600 --placement pocket >&2
+  "$BUILD/walkcompass" simulate -o "$TRACE" --duration 3600 --placement pocket --path turns >&2
 fi
 # Best of RUNS (by wall time): "wall_s user_s sys_s peak_rss_kB" (peak 0 without GNU time).
 time_best() {
