@@ -93,9 +93,9 @@ void AttitudeFilter::update_gyroscope(double t, const Vec3& rate) {
   have_gyro_ = true;
 }
 
-void AttitudeFilter::update_accelerometer(double t, const Vec3& specific_force) {
+Vec3 AttitudeFilter::update_accelerometer(double t, const Vec3& specific_force) {
   const double norm = specific_force.norm();
-  if (!(norm > 1e-6)) return;
+  if (!(norm > 1e-6)) return up_in_device();
   const Vec3 measured_up = specific_force / norm;
   if (!initialised_) {
     // Level the frame on the first reading; yaw is arbitrary (zero).
@@ -103,14 +103,14 @@ void AttitudeFilter::update_accelerometer(double t, const Vec3& specific_force) 
     first_t_ = t;
     last_accel_t_ = t;
     initialised_ = true;
-    return;
+    return up_in_device();
   }
   double dt = t - last_accel_t_;
   last_accel_t_ = t;
-  if (!(dt > 0.0)) return;
+  if (!(dt > 0.0)) return up_in_device();
   dt = std::min(dt, s_.max_dt);
   // Mahony: the error is the rotation that brings the predicted up onto the measured one.
-  const Vec3 predicted_up = up_in_device();
+  Vec3 predicted_up = up_in_device();
   const Vec3 error = measured_up.cross(predicted_up);
   // Readings far from 1 g carry the limb's own acceleration: trust them less.
   const double deviation = std::abs(norm - kGravity) / s_.accel_rejection;
@@ -124,6 +124,7 @@ void AttitudeFilter::update_accelerometer(double t, const Vec3& specific_force) 
     q_ = renormalised(q_ * exp_rotation(correction_ + correction));
     correction_.setZero();
     unnormalised_steps_ = 0;
+    predicted_up = up_in_device();  // q_ has moved
   } else {
     // Deferred to the next gyroscope step (~1 sample later; the correction is below 6 mrad per
     // sample after the first second, so the delay is far under the filter's 2 s time constant).
@@ -133,6 +134,7 @@ void AttitudeFilter::update_accelerometer(double t, const Vec3& specific_force) 
     bias_ -= s_.integral_gain * weight * dt * error;
     for (int i = 0; i < 3; ++i) bias_[i] = std::clamp(bias_[i], -s_.max_bias, s_.max_bias);
   }
+  return predicted_up;
 }
 
 }  // namespace walkcompass

@@ -124,6 +124,7 @@ struct Estimator::Impl {
   RingBuffer<LevelledSample, kMirrorHistory> buffer;
   std::vector<LevelledSample> window_scratch;  // a window that wraps (capacity fixed)
   std::vector<LevelledSample> relevel_scratch;
+  AccelLevelling stride_levelling;  // the current step's re-levelling (relevel())
   double last_turn_rate = 0.0;       // rad/s, of the last complete stride about the vertical
   std::vector<double> spread_scratch;
   RingBuffer<PendingStep> pending;  // heel strikes waiting for the samples that follow them
@@ -196,7 +197,10 @@ struct Estimator::Impl {
 
   void push(const SensorSample& s) {
     const int k = static_cast<int>(s.kind);
-    if (s.t < last_sensor_t[k] || !std::isfinite(s.t) || !s.v.allFinite()) {
+    // All four numbers finite in one test: x - x is 0 for a finite x and NaN otherwise.
+    const Vec3 v_zero = s.v - s.v;
+    const double finite_zero = (s.t - s.t) + v_zero.x() + v_zero.y() + v_zero.z();
+    if (s.t < last_sensor_t[k] || !(finite_zero == 0.0)) {
       ++rejected;
       return;
     }
@@ -227,9 +231,8 @@ struct Estimator::Impl {
   }
 
   void on_accelerometer(double t, const Vec3& a) {
-    attitude.update_accelerometer(t, a);
+    const Vec3 up = attitude.update_accelerometer(t, a);
     const Quat& q = attitude.orientation();
-    const Vec3 up = attitude.up_in_device();
     classifier.update_accelerometer(t, a, up);
     LevelledSample ls{t, q * a - Vec3(0.0, 0.0, kGravity), q};
     while (!buffer.empty() && buffer.front().t < t - settings.history) buffer.pop_front();
@@ -306,9 +309,10 @@ struct Estimator::Impl {
       window = window_scratch;
     }
     if (last_dropped_t >= lo) e.flags |= kStepIncomplete;  // samples lost to a too-fast stream
-    std::optional<Quat> stride_rotation;  // applied by relevel() to the window's accelerations
+    std::optional<Quat> stride_rotation;  // the re-levelling of the window's accelerations
+    const AccelLevelling* levelling = nullptr;  // or null: relevel() rotated them into a copy
     if (settings.local.relevel_stride && period > 0.0)
-      stride_rotation = relevel(window, q_at_t, e.t, period);
+      stride_rotation = relevel(window, q_at_t, e.t, period, levelling);
     // relevel() leaves the samples' orientations unrotated unless an observer looks at the
     // window (the direction rules read only t and accel): rotate the two needed here.
     const auto levelled_orientation = [&](const LevelledSample& s) -> Quat {
@@ -316,7 +320,7 @@ struct Estimator::Impl {
       return s.orientation;
     };
     e.gravity_dir = q_at_t.conjugate() * Vec3::UnitZ();
-    StepWindow w{e.t, period, p.index, p.strike.prominence, q_at_t, window};
+    StepWindow w{e.t, period, p.index, p.strike.prominence, q_at_t, window, levelling};
 
     // The stride must be complete (not so at the end of a recording) and the walker must not be
     // turning fast: over a stride the limb returns to the same phase, so the rotation between
@@ -431,38 +435,41 @@ struct Estimator::Impl {
   // that the mean points along gravity. Small, consistent gains on both Inria users
   // (docs/accuracy.md, "Stride re-levelling"). Returns the rotation, if any.
   //
-  // The samples' orientations are rotated too only when an observer will see the window: the
-  // direction rules read t and accel alone, and rotating ~170 quaternions per step was ~7% of
-  // the pipeline (docs/performance.md); complete() rotates the two it needs.
+  // The window's samples are rotated (into relevel_scratch) only when an observer will see it.
+  // Otherwise the rotation goes to the direction rules with the window (StepWindow::levelling),
+  // which apply it to the samples they read: copying and rotating ~170 samples per step was ~10%
+  // of the pipeline's instructions (docs/performance.md); complete() rotates the two
+  // orientations it needs.
   std::optional<Quat> relevel(std::span<const LevelledSample>& window, Quat& q_at_t, double t,
-                              double period) {
+                              double period, const AccelLevelling*& levelling) {
+    // The stride [t - period, t + period): a contiguous run of the time-sorted window.
+    const auto before = [](const LevelledSample& s, double x) { return s.t < x; };
+    const auto s0 = std::lower_bound(window.begin(), window.end(), t - period, before);
+    const auto s1 = std::lower_bound(s0, window.end(), t + period, before);
+    if (s0 == s1) return std::nullopt;
     Vec3 mean = Vec3::Zero();
-    double n = 0.0;
-    for (const auto& s : window) {
-      if (s.t < t - period || s.t >= t + period) continue;
-      mean += s.accel;
-      n += 1.0;
-    }
-    if (n <= 0.0) return std::nullopt;
+    for (auto it = s0; it != s1; ++it) mean += it->accel;
+    const double n = static_cast<double>(s1 - s0);
     const Vec3 up(0.0, 0.0, kGravity);
     const Quat r = Quat::FromTwoVectors(mean / n + up, Vec3::UnitZ());
     // r (a + up) - up = R a + (R up - up): one matrix-vector product per sample (the same up to
     // rounding as rotating by the quaternion, at half the instructions).
-    const Eigen::Matrix3d rm = r.toRotationMatrix();
-    const Vec3 offset = rm.col(2) * kGravity - up;
-    relevel_scratch.resize(window.size());  // capacity reserved at construction: no allocation
-    for (std::size_t i = 0; i < window.size(); ++i) {
-      const LevelledSample& s = window[i];
-      LevelledSample& o = relevel_scratch[i];
-      o.t = s.t;
-      o.accel.noalias() = rm * s.accel;
-      o.accel += offset;
-      o.orientation = s.orientation;
-    }
-    if (observer)
-      for (auto& o : relevel_scratch) o.orientation = r * o.orientation;
-    window = relevel_scratch;
+    stride_levelling.rotation = r.toRotationMatrix();
+    stride_levelling.offset = stride_levelling.rotation.col(2) * kGravity - up;
     q_at_t = r * q_at_t;
+    if (!observer) {
+      levelling = &stride_levelling;
+      return r;
+    }
+    relevel_scratch.resize(window.size());  // capacity reserved at construction: no allocation
+    const StepWindow rotated{t, period, 0, 0.0, q_at_t, window, &stride_levelling};
+    for (std::size_t i = 0; i < window.size(); ++i) {
+      LevelledSample& o = relevel_scratch[i];
+      o.t = window[i].t;
+      o.accel = rotated.accel(i);
+      o.orientation = r * window[i].orientation;
+    }
+    window = relevel_scratch;
     return r;
   }
 

@@ -23,14 +23,14 @@ std::optional<Vec3> principal_axis(const StepWindow& w) {
   double total = 0.0;
   for (std::size_t i = 0; i < w.samples.size(); ++i) {
     const double dw = sample_weight(w.samples, i);
-    mean += dw * w.samples[i].accel.head<2>();
+    mean += dw * w.accel(i).head<2>();
     total += dw;
   }
   if (total <= 0.0) return std::nullopt;
   mean /= total;
   Eigen::Matrix2d cov = Eigen::Matrix2d::Zero();
   for (std::size_t i = 0; i < w.samples.size(); ++i) {
-    const Eigen::Vector2d h = w.samples[i].accel.head<2>() - mean;
+    const Eigen::Vector2d h = w.accel(i).head<2>() - mean;
     cov += sample_weight(w.samples, i) * h * h.transpose();
   }
   Eigen::SelfAdjointEigenSolver<Eigen::Matrix2d> es(cov);
@@ -49,20 +49,31 @@ std::array<std::optional<StepDirection>, N> hwa_step_directions(
     const StepWindow& w, const std::array<const ForwardTemplate*, N>& profiles) {
   std::array<std::optional<StepDirection>, N> out;
   if (w.period <= 0.0 || w.samples.size() < 8) return out;
-  std::array<Eigen::Vector2d, N> d;
-  d.fill(Eigen::Vector2d::Zero());
-  std::array<double, N> norm{};
+  // The filter is linear in the acceleration: the window's pending levelling (a' = R a + o) is
+  // applied to the sums, sum w f a' = R (sum w f a) + o sum w f, instead of to every sample.
+  std::array<Vec3, N> d3;
+  d3.fill(Vec3::Zero());
+  std::array<double, N> norm{}, sum_f{};
+  const double per_period = 1.0 / w.period;
   for (std::size_t i = 0; i < w.samples.size(); ++i) {
     const auto& s = w.samples[i];
-    const double phase = (s.t - w.t) / w.period;
+    const double phase = (s.t - w.t) * per_period;
     if (phase < -1.0 || phase >= 1.0) continue;
     const ForwardTemplate::Position at = ForwardTemplate::locate(phase);
     const double dw = sample_weight(w.samples, i);
     for (std::size_t k = 0; k < N; ++k) {
       const double f = profiles[k]->at(at);
-      d[k] += dw * f * s.accel.head<2>();
-      norm[k] += dw * f * f;
+      const double wf = dw * f;
+      d3[k] += wf * s.accel;
+      sum_f[k] += wf;
+      norm[k] += wf * f;
     }
+  }
+  std::array<Eigen::Vector2d, N> d;
+  for (std::size_t k = 0; k < N; ++k) {
+    if (w.levelling != nullptr)
+      d3[k] = w.levelling->rotation * d3[k] + sum_f[k] * w.levelling->offset;
+    d[k] = d3[k].template head<2>();
   }
   for (std::size_t k = 0; k < N; ++k) {
     if (norm[k] <= 0.0 || d[k].norm() <= 0.0) continue;
@@ -102,9 +113,9 @@ std::optional<Eigen::Vector2d> vertical_covariance(const StepWindow& w, double l
     if (j + 1 >= smp.size() || smp[j].t > tj) continue;
     const double span = smp[j + 1].t - smp[j].t;
     const double a = span > 0.0 ? (tj - smp[j].t) / span : 0.0;
-    const double up = (1.0 - a) * smp[j].accel.z() + a * smp[j + 1].accel.z();
+    const double up = (1.0 - a) * w.accel(j).z() + a * w.accel(j + 1).z();
     const double dw = sample_weight(smp, i);
-    const Eigen::Vector2d h = smp[i].accel.head<2>();
+    const Eigen::Vector2d h = w.accel(i).head<2>();
     sum_hu += dw * up * h;
     sum_h += dw * h;
     sum_u += dw * up;
@@ -149,7 +160,7 @@ std::optional<StepDirection> paper_step_direction(const StepWindow& w,
   std::vector<double> fwd(smp.size());
   double y = 0.0;
   for (std::size_t i = 0; i < smp.size(); ++i) {
-    const double x = smp[i].accel.head<2>().dot(axis->head<2>());
+    const double x = w.accel(i).head<2>().dot(axis->head<2>());
     if (i == 0) {
       y = x;
     } else {
@@ -184,7 +195,7 @@ std::optional<StepDirection> paper_step_direction(const StepWindow& w,
   for (std::size_t i = 0; i < smp.size(); ++i) {
     if (std::abs(smp[i].t - tx) > s.paper_half_window) continue;
     const double dw = sample_weight(smp, i);
-    sum += dw * smp[i].accel.head<2>();
+    sum += dw * w.accel(i).head<2>();
     total += dw;
   }
   if (total <= 0.0 || sum.norm() <= 0.0) return std::nullopt;

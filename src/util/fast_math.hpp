@@ -10,6 +10,11 @@ namespace walkcompass::detail {
 /// x of one sample (0 <= x < 0.3: e.g. a 4 Hz low-pass at 100 Hz is 0.25) its Taylor series to
 /// x^10, whose truncation (x^11/11! < 5e-14) is far below what the filters resolve; else expm1.
 inline double one_minus_exp_neg(double x) {
+  if (x >= 0.0 && x < 0.005) {
+    // The 4 s feature averages of the placement classifier at 100 Hz (x = 0.0025): the series to
+    // x^5 truncates below x^6 / 720 < 3e-17, at a third of the instructions of the one below.
+    return x * (1.0 - x * (1.0 / 2 - x * (1.0 / 6 - x * (1.0 / 24 - x * (1.0 / 120)))));
+  }
   if (x >= 0.0 && x < 0.3) {
     // x P(x), P evaluated in Estrin's scheme (pairs of terms, then powers of x^2): the same
     // polynomial up to rounding as Horner's rule, with a dependency chain of ~6 operations

@@ -19,6 +19,15 @@ TEST(FastMath, OneMinusExpNegMatchesExpm1) {
   EXPECT_DOUBLE_EQ(detail::one_minus_exp_neg(50.0), 1.0);
 }
 
+TEST(FastMath, OneMinusExpNegIsRelativelyExactForTinySteps) {
+  // The short series (x < 0.005) and the long one meet there; both within a few ulp of expm1
+  // relative to the result (a 4 s average at 100 Hz takes x = 0.0025).
+  for (double x = 1e-7; x < 0.02; x *= 1.01) {
+    const double exact = -std::expm1(-x);
+    EXPECT_NEAR(detail::one_minus_exp_neg(x) / exact, 1.0, 1e-14) << x;
+  }
+}
+
 TEST(FastMath, Atan2FastMatchesStdAtan2) {
   // Every octant, near the axes and the diagonals, tiny and huge magnitudes.
   std::uint64_t state = 12345;

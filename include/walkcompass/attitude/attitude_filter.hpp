@@ -34,8 +34,9 @@ class AttitudeFilter {
   /// gyroscope, the correction rides on the next update_gyroscope() (Mahony's usual form: one
   /// rotation per sample pair), so orientation() shows it one gyroscope sample later; without
   /// one, or when no gyroscope sample came since the last accelerometer sample, it applies at
-  /// once.
-  void update_accelerometer(double t, const Vec3& specific_force);
+  /// once. Returns up_in_device() after the update (the streaming core needs it at every sample,
+  /// and when the correction is deferred it is the prediction the update has just computed).
+  Vec3 update_accelerometer(double t, const Vec3& specific_force);
   void reset();
 
   [[nodiscard]] bool initialised() const noexcept { return initialised_; }
