@@ -296,5 +296,56 @@ TEST(PaperStepDirection, NoSignChangeBeforeTheStrikeGivesNothing) {
   EXPECT_FALSE(paper_step_direction(Window(walk).w, LocalDirectionSettings{}, walk.forward));
 }
 
+// ---- a pending levelling (StepWindow::levelling) -----------------------------------------------
+
+// The estimator hands the stride re-levelling to the rules instead of rotating the window: every
+// rule must give what it gives on the rotated copy (a' = R a + o), whether it applies the rotation
+// per sample or, being linear, to its sums.
+TEST(StepWindowLevelling, EveryRuleSeesTheRotatedAccelerations) {
+  CovWalk walk;
+  walk.sway = 1.5;
+  const Window raw(walk, -kPerStep - 20, kPerStep + 20, 0.3 * kDt, 9);
+  // A tilt of a few degrees about a horizontal axis, as the re-levelling finds.
+  const Quat r(Eigen::AngleAxisd(4.0 * kDeg, Vec3(0.6, -0.8, 0.0)));
+  AccelLevelling levelling;
+  levelling.rotation = r.toRotationMatrix();
+  levelling.offset = levelling.rotation.col(2) * 9.80665 - Vec3(0.0, 0.0, 9.80665);
+  std::vector<LevelledSample> rotated = raw.samples;
+  for (auto& s : rotated) s.accel = levelling.rotation * s.accel + levelling.offset;
+  StepWindow pending = raw.w;
+  pending.levelling = &levelling;
+  StepWindow copy = raw.w;
+  copy.samples = rotated;
+  ASSERT_GT(angle_deg(rotated[30].accel, raw.samples[30].accel), 1.0);  // it does rotate
+
+  const auto same = [](const std::optional<StepDirection>& a, const std::optional<StepDirection>& b,
+                       const char* rule) {
+    ASSERT_TRUE(a && b) << rule;
+    EXPECT_LT(angle_deg(a->world, b->world), 1e-9) << rule;
+    EXPECT_NEAR(a->strength, b->strength, 1e-9 * std::max(1.0, b->strength)) << rule;
+  };
+  const LocalDirectionSettings settings;
+  for (Placement p : {Placement::palm, Placement::pocket, Placement::swing, Placement::ear,
+                      Placement::unknown})
+    same(hwa_rule_step_direction(pending, p, settings), hwa_rule_step_direction(copy, p, settings),
+         to_string(p).data());
+  same(hwa_step_direction(pending, builtin_forward_template(Placement::ear)),
+       hwa_step_direction(copy, builtin_forward_template(Placement::ear)), "template");
+  same(covariance_step_direction(pending, 0.15), covariance_step_direction(copy, 0.15), "covariance");
+  same(axis_sign_step_direction(pending, -0.1), axis_sign_step_direction(copy, -0.1), "axis sign");
+  const auto pa = principal_axis(pending), pc = principal_axis(copy);
+  ASSERT_TRUE(pa && pc);
+  EXPECT_GT(std::abs(pa->dot(*pc)), 1.0 - 1e-12);
+  PaperWalk paper;
+  const Window praw(paper, -kPerStep - 20, kPerStep + 20);
+  std::vector<LevelledSample> protated = praw.samples;
+  for (auto& s : protated) s.accel = levelling.rotation * s.accel + levelling.offset;
+  StepWindow ppending = praw.w, pcopy = praw.w;
+  ppending.levelling = &levelling;
+  pcopy.samples = protated;
+  same(paper_step_direction(ppending, settings, paper.forward),
+       paper_step_direction(pcopy, settings, paper.forward), "paper");
+}
+
 }  // namespace
 }  // namespace walkcompass
