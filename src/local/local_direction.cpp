@@ -1,6 +1,7 @@
 #include "walkcompass/local/local_direction.hpp"
 
 #include <Eigen/Eigenvalues>
+#include <algorithm>
 #include <array>
 #include <cmath>
 #include "util/fast_math.hpp"
@@ -55,11 +56,16 @@ std::array<std::optional<StepDirection>, N> hwa_step_directions(
   d3.fill(Vec3::Zero());
   std::array<double, N> norm{}, sum_f{};
   const double per_period = 1.0 / w.period;
-  for (std::size_t i = 0; i < w.samples.size(); ++i) {
+  const auto phase_of = [&](const LevelledSample& s) { return (s.t - w.t) * per_period; };
+  // The stride, phase [-1, 1): a contiguous run of the time-sorted window (phase is monotone).
+  const auto first = std::partition_point(w.samples.begin(), w.samples.end(),
+                                          [&](const LevelledSample& s) { return phase_of(s) < -1.0; });
+  const auto last = std::partition_point(first, w.samples.end(),
+                                         [&](const LevelledSample& s) { return phase_of(s) < 1.0; });
+  const auto i_end = static_cast<std::size_t>(last - w.samples.begin());
+  for (auto i = static_cast<std::size_t>(first - w.samples.begin()); i < i_end; ++i) {
     const auto& s = w.samples[i];
-    const double phase = (s.t - w.t) * per_period;
-    if (phase < -1.0 || phase >= 1.0) continue;
-    const ForwardTemplate::Position at = ForwardTemplate::locate(phase);
+    const ForwardTemplate::Position at = ForwardTemplate::locate(phase_of(s));
     const double dw = sample_weight(w.samples, i);
     for (std::size_t k = 0; k < N; ++k) {
       const double f = profiles[k]->at(at);
