@@ -58,6 +58,14 @@ struct PlacementRule {
   /// component found): docs/accuracy.md, "Strength-weighted mean" (palm only: elsewhere it did
   /// not help on both users, and at the ear it slowed the simulated U-turn).
   bool weight_by_strength = false;
+  /// deg: a stride whose two steps, matched on their own against the step-periodic profile
+  /// (template_match), point further apart than this gives no estimate of its own
+  /// (kStepStepsDisagree; its output is the median of the previous ones). Where the phone rides
+  /// on the body's midline (ear) the two steps of a stride move it alike, so what differs
+  /// between them is not gait: a change of speed (slowing into and out of a U-turn), a jerk.
+  /// Not for a phone on one limb (pocket, swing), whose two steps differ by nature. 90 = the
+  /// two in opposite half-planes; >= 180 = no test. docs/accuracy.md, "Steps that disagree".
+  double max_step_disagreement_deg = 180.0;
 };
 
 /// Local walking direction (paper section 4.2).
@@ -67,7 +75,7 @@ struct LocalDirectionSettings {
   PlacementRule palm{StepRule::vertical_covariance, 0.15, 21, true, true};  ///< 21 deg (23)
   PlacementRule pocket{StepRule::best_of_pocket_templates, 0.0};
   PlacementRule swing{StepRule::axis_sign, -0.1};           ///< 12 deg (12)
-  PlacementRule ear{StepRule::template_match, 0.0};         ///< 21 deg (13)
+  PlacementRule ear{StepRule::template_match, 0.0, 5, false, false, 90.0};  ///< 21 deg (13)
   PlacementRule unknown{StepRule::vertical_covariance, 0.1};
   [[nodiscard]] const PlacementRule& rule_for(Placement p) const noexcept {
     switch (p) {

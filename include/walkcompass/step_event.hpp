@@ -18,6 +18,9 @@ enum StepFlags : std::uint32_t {
   kStepIrregularGait = 1u << 3,   ///< step interval far from the recent cadence
   kStepTurning = 1u << 4,         ///< turning faster than max_turn_rate: not used in the median
   kStepIncomplete = 1u << 5,      ///< the stride around the strike is incomplete (end, gap)
+  /// the stride's two steps point apart (PlacementRule::max_step_disagreement_deg):
+  /// not used in the median
+  kStepStepsDisagree = 1u << 6,
 };
 
 /// One detected heel strike and the walking direction estimated for it.

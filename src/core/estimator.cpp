@@ -360,6 +360,15 @@ struct Estimator::Impl {
         dir = hwa_rule_step_direction(w, e.placement, settings.local);
       }
     }
+    // A stride whose two steps disagree carries something other than the gait (a change of
+    // speed into or out of a turn: docs/accuracy.md, "Steps that disagree"); like a turning
+    // stride it neither votes nor enters the median.
+    const PlacementRule& rule = settings.local.rule_for(e.placement);
+    if (dir && rule.max_step_disagreement_deg < 180.0 &&
+        dir->step_agreement < std::cos(rule.max_step_disagreement_deg * kPi / 180.0)) {
+      dir.reset();
+      e.flags |= kStepStepsDisagree;
+    }
     DoneStep d;
     d.index = p.index;
     if (dir) {
@@ -368,7 +377,6 @@ struct Estimator::Impl {
       d.valid = true;
     }
     done.push_back(d);  // full: the oldest step leaves
-    const PlacementRule& rule = settings.local.rule_for(e.placement);
 
     // Median filter (paper: "to remove random jerks"), with the axis and the sign filtered
     // apart. The axis: median over the recent steps of the same leg (the phone sits on the same

@@ -44,7 +44,9 @@ double end_of_turn(const Trace& trace, double after) {
 class EstimatorSim : public ::testing::TestWithParam<Placement> {};
 
 TEST_P(EstimatorSim, ConvergesWithinThreeStepsAfterUTurn) {
-  for (std::uint64_t seed : {11u, 12u}) {
+  // Seed 13: at the ear the strides into and out of the turn came out reversed and outvoted the
+  // others until the 5th step (before kStepStepsDisagree).
+  for (std::uint64_t seed : {11u, 12u, 13u}) {
     sim::SimSettings s;
     s.seed = seed;
     s.placement = GetParam();
@@ -58,9 +60,7 @@ TEST_P(EstimatorSim, ConvergesWithinThreeStepsAfterUTurn) {
     // 3rd step after the turn on. Checked as: the median error over steps 3 to 8 after the turn
     // below 10 deg, and no step among them more than 30 deg off (single steps scatter about the
     // steady level: ~5 deg in palm and pocket, ~3 in swing, ~8-12 at the ear).
-    // At the ear the two strides right after the turn often come out reversed in simulation, so
-    // there the check starts one step later: 4 steps, the paper's figure, not the target's 3.
-    const int first = GetParam() == Placement::ear ? 4 : 3;
+    const int first = 3;
     int steps_after = 0;
     std::vector<double> window;
     for (const auto& sc : scored) {

@@ -49,8 +49,9 @@ std::array<std::optional<StepDirection>, N> hwa_step_directions(
     const StepWindow& w, const std::array<const ForwardTemplate*, N>& profiles) {
   std::array<std::optional<StepDirection>, N> out;
   if (w.period <= 0.0 || w.samples.size() < 8) return out;
-  std::array<Eigen::Vector2d, N> d;
+  std::array<Eigen::Vector2d, N> d, first_step;  // the whole stride, its first step alone
   d.fill(Eigen::Vector2d::Zero());
+  first_step.fill(Eigen::Vector2d::Zero());
   std::array<double, N> norm{};
   for (std::size_t i = 0; i < w.samples.size(); ++i) {
     const auto& s = w.samples[i];
@@ -61,6 +62,7 @@ std::array<std::optional<StepDirection>, N> hwa_step_directions(
     for (std::size_t k = 0; k < N; ++k) {
       const double f = profiles[k]->at(at);
       d[k] += dw * f * s.accel.head<2>();
+      if (phase < 0.0) first_step[k] += dw * f * s.accel.head<2>();
       norm[k] += dw * f * f;
     }
   }
@@ -70,6 +72,13 @@ std::array<std::optional<StepDirection>, N> hwa_step_directions(
     StepDirection r;
     r.strength = d[k].norm() / norm[k];
     r.world = Vec3(d[k].x(), d[k].y(), 0.0).normalized();
+    // The profile repeats at every step (each heel strike anchors one: paper section 4.1), so
+    // the stride's two steps should point the same way.
+    // (Compared with each other rather than with their sum: against the sum, a stride whose
+    // steps pull apart passes more often, and on Inria that kept more flips: docs/accuracy.md.)
+    const Eigen::Vector2d& a = first_step[k];
+    const Eigen::Vector2d b = d[k] - first_step[k];
+    if (a.norm() > 0.0 && b.norm() > 0.0) r.step_agreement = a.dot(b) / (a.norm() * b.norm());
     out[k] = r;
   }
   return out;

@@ -119,6 +119,38 @@ TEST(HwaStepDirection, JitteredSamplingStaysWithinOneDegree) {
   EXPECT_LT(angle_deg(d->world, walk.forward), 1.0);
 }
 
+TEST(HwaStepDirection, StepAgreementTellsAChangeOfSpeedWithinTheStride) {
+  // A weak forward profile, as at the ear (the head is steadied): at a steady walk both steps of
+  // the stride point the same way.
+  HwaWalk walk;
+  walk.amplitude = 0.15;
+  walk.profile = &builtin_forward_template(Placement::ear);
+  const auto steady = hwa_step_direction(Window(walk).w, *walk.profile);
+  ASSERT_TRUE(steady);
+  EXPECT_GT(steady->step_agreement, 0.999);
+  // Speeding up by `dv` over 0.4 s (raised cosine) at the start of the first step, as out of a
+  // U-turn (the simulator: 0.6 -> 1.0 of 1.26 m/s): a forward pulse which the matched filter
+  // reads as "backward", the ear profile being most negative just after the strike.
+  const auto speeding_up = [&](double dv) {
+    return [&walk, dv](double p) {
+      const double t = (p + 1.0) * kPeriod, width = 0.4;  // s since the first step's strike
+      const double a =
+          t < width ? 0.5 * dv * kPi / width * std::sin(kPi * t / width) : 0.0;  // m/s^2
+      return Vec3(walk(p) + a * walk.forward);
+    };
+  };
+  // 0.25 m/s reverses the first step alone; the stride's result still points forward.
+  const auto one = hwa_step_direction(Window(speeding_up(0.25)).w, *walk.profile);
+  ASSERT_TRUE(one);
+  EXPECT_LT(angle_deg(one->world, walk.forward), 1.0);
+  EXPECT_LT(one->step_agreement, -0.999);
+  // 0.5 m/s reverses the stride: only the disagreement of its steps tells.
+  const auto both = hwa_step_direction(Window(speeding_up(0.5)).w, *walk.profile);
+  ASSERT_TRUE(both);
+  EXPECT_GT(angle_deg(both->world, walk.forward), 179.0);
+  EXPECT_LT(both->step_agreement, -0.999);
+}
+
 TEST(HwaStepDirection, NoResultWithoutPeriodOrSamples) {
   const HwaWalk walk;
   Window win(walk);

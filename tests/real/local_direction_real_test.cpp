@@ -134,6 +134,10 @@ TEST(InriaLocalDirection, AutoPlacementKeepsTheTargets) {
   EXPECT_LE(stats(run, "pocket").median, 15.0);
   EXPECT_LE(stats(run, "swing").median, 25.0);
   EXPECT_LE(stats(run, "ear").median, 20.0);
+  // Met with the classifier too since strides whose steps disagree give no estimate of their own
+  // (PlacementRule::max_step_disagreement_deg; docs/accuracy.md, "Steps that disagree").
+  EXPECT_LE(stats(run, "ear").flip_share, 0.05);
+  EXPECT_LE(stats(run, "ear").median_straight, 12.0);
 }
 
 TEST(InriaLocalDirection, PalmMedianAndStraightRows) {

@@ -23,6 +23,10 @@ struct StepDirection {
   Vec3 world = Vec3::Zero();  ///< unit horizontal direction in the levelled frame
   double strength = 0.0;      ///< m/s^2, size of the forward component found
   double lateral = 0.0;       ///< m/s^2, size of the orthogonal component (quality)
+  /// Cosine of the angle between the directions the stride's two steps give on their own
+  /// (matched-filter rules, whose profile is step-periodic: both steps should agree); 1 where
+  /// the rule does not measure it. Used by PlacementRule::max_step_disagreement_deg.
+  double step_agreement = 1.0;
 };
 
 /// HWA rule: matched filter over [t - period, t + period).
