@@ -52,34 +52,51 @@ std::array<std::optional<StepDirection>, N> hwa_step_directions(
   if (w.period <= 0.0 || w.samples.size() < 8) return out;
   // The filter is linear in the acceleration: the window's pending levelling (a' = R a + o) is
   // applied to the sums, sum w f a' = R (sum w f a) + o sum w f, instead of to every sample.
-  std::array<Vec3, N> d3;
-  d3.fill(Vec3::Zero());
-  std::array<double, N> norm{}, sum_f{};
+  // Summed per step (phase [-1, 0) and [0, 1)): the stride's two steps are compared below.
+  struct Sums {
+    Vec3 wfa = Vec3::Zero();  // sum w f a
+    double wf = 0.0;          // sum w f
+  };
+  std::array<std::array<Sums, 2>, N> sums{};
+  std::array<double, N> norm{};
   const double per_period = 1.0 / w.period;
   const auto phase_of = [&](const LevelledSample& s) { return (s.t - w.t) * per_period; };
-  // The stride, phase [-1, 1): a contiguous run of the time-sorted window (phase is monotone).
-  const auto first = std::partition_point(w.samples.begin(), w.samples.end(),
-                                          [&](const LevelledSample& s) { return phase_of(s) < -1.0; });
-  const auto last = std::partition_point(first, w.samples.end(),
-                                         [&](const LevelledSample& s) { return phase_of(s) < 1.0; });
-  const auto i_end = static_cast<std::size_t>(last - w.samples.begin());
-  for (auto i = static_cast<std::size_t>(first - w.samples.begin()); i < i_end; ++i) {
-    const auto& s = w.samples[i];
-    const ForwardTemplate::Position at = ForwardTemplate::locate(phase_of(s));
-    const double dw = sample_weight(w.samples, i);
-    for (std::size_t k = 0; k < N; ++k) {
-      const double f = profiles[k]->at(at);
-      const double wf = dw * f;
-      d3[k] += wf * s.accel;
-      sum_f[k] += wf;
-      norm[k] += wf * f;
+  // The stride, phase [-1, 1), and its two steps: contiguous runs of the time-sorted window
+  // (phase is monotone in t).
+  const auto before = [&](double phase) {
+    return [&, phase](const LevelledSample& s) { return phase_of(s) < phase; };
+  };
+  const auto begin = w.samples.begin();
+  const auto first = std::partition_point(begin, w.samples.end(), before(-1.0));
+  const auto strike = std::partition_point(first, w.samples.end(), before(0.0));
+  const auto last = std::partition_point(strike, w.samples.end(), before(1.0));
+  const auto accumulate = [&](auto from, auto to, std::size_t step) {
+    for (auto i = static_cast<std::size_t>(from - begin); i < static_cast<std::size_t>(to - begin);
+         ++i) {
+      const auto& s = w.samples[i];
+      const ForwardTemplate::Position at = ForwardTemplate::locate(phase_of(s));
+      const double dw = sample_weight(w.samples, i);
+      for (std::size_t k = 0; k < N; ++k) {
+        const double f = profiles[k]->at(at);
+        const double wf = dw * f;
+        sums[k][step].wfa += wf * s.accel;
+        sums[k][step].wf += wf;
+        norm[k] += wf * f;
+      }
     }
-  }
+  };
+  accumulate(first, strike, 0);
+  accumulate(strike, last, 1);
+  // Per profile: the stride's first step, its second, the whole stride (horizontal).
+  std::array<std::array<Eigen::Vector2d, 2>, N> steps;
   std::array<Eigen::Vector2d, N> d;
   for (std::size_t k = 0; k < N; ++k) {
-    if (w.levelling != nullptr)
-      d3[k] = w.levelling->rotation * d3[k] + sum_f[k] * w.levelling->offset;
-    d[k] = d3[k].template head<2>();
+    for (std::size_t h = 0; h < 2; ++h) {
+      Vec3 v = sums[k][h].wfa;
+      if (w.levelling != nullptr) v = w.levelling->rotation * v + sums[k][h].wf * w.levelling->offset;
+      steps[k][h] = v.template head<2>();
+    }
+    d[k] = steps[k][0] + steps[k][1];
   }
   for (std::size_t k = 0; k < N; ++k) {
     if (norm[k] <= 0.0 || d[k].norm() <= 0.0) continue;
@@ -87,6 +104,13 @@ std::array<std::optional<StepDirection>, N> hwa_step_directions(
     StepDirection r;
     r.strength = d[k].norm() / norm[k];
     r.world = Vec3(d[k].x(), d[k].y(), 0.0).normalized();
+    // The profile repeats at every step (each heel strike anchors one: paper section 4.1), so
+    // the stride's two steps should point the same way.
+    // (Compared with each other rather than with their sum: against the sum, a stride whose
+    // steps pull apart passes more often, and on Inria that kept more flips: docs/accuracy.md.)
+    const Eigen::Vector2d& a = steps[k][0];
+    const Eigen::Vector2d& b = steps[k][1];
+    if (a.norm() > 0.0 && b.norm() > 0.0) r.step_agreement = a.dot(b) / (a.norm() * b.norm());
     out[k] = r;
   }
   return out;
