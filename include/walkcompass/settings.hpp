@@ -128,6 +128,11 @@ struct LocalDirectionSettings {
 /// Placement classifier (paper section 4.2.1).
 struct PlacementSettings {
   double window = 4.0;              ///< s, length of the window the features are computed over
+  /// s: samples are averaged over blocks this long before they enter the `window` averages (one
+  /// exponential step per block instead of per sample: the classifier's per-sample cost fell by
+  /// three quarters, docs/performance.md). Far below `window`, it changes the averages by less
+  /// than block / window; 0 = one step per sample.
+  double block = 0.1;
   double min_confidence = 0.5;      ///< below this the placement is `unknown`
   /// When not unknown, skip the classifier and use this placement (e.g. from meta.json).
   Placement forced = Placement::unknown;

@@ -13,29 +13,65 @@ PlacementClassifier::PlacementClassifier(const PlacementSettings& settings) : s_
 
 void PlacementClassifier::reset() { *this = PlacementClassifier(s_); }
 
+// One exponential step of the `window` average per block of samples (PlacementSettings::block):
+// the block's time-weighted mean enters with the gain its duration earns. For a constant input
+// this is exactly the per-sample average; otherwise the samples inside a block are weighted
+// alike instead of by up to exp(block / window) apart.
 void PlacementClassifier::update_accelerometer(double t, const Vec3& specific_force,
                                                const Vec3& up) {
   const double dt = last_accel_t_ < 0.0 ? 0.0 : std::clamp(t - last_accel_t_, 0.0, 0.2);
   last_accel_t_ = t;
-  const double a = detail::one_minus_exp_neg(dt / s_.window);
   const double dev = specific_force.norm() - kGravity;
-  if (f_.weight == 0.0) {
+  if (f_.weight == 0.0 && accel_block_.dt == 0.0) {
     f_.up = up;
     accel_ms_ = dev * dev;
   }
-  f_.up += a * (up - f_.up);
-  accel_ms_ += a * (dev * dev - accel_ms_);
-  f_.weight += dt;
+  accel_block_.dt += dt;
+  accel_block_.up += dt * up;
+  accel_block_.dev2 += dt * (dev * dev);
+  if (accel_block_.dt >= s_.block) fold_accel_block();
 }
 
 void PlacementClassifier::update_gyroscope(double t, const Vec3& rate) {
   const double dt = last_gyro_t_ < 0.0 ? 0.0 : std::clamp(t - last_gyro_t_, 0.0, 0.2);
   last_gyro_t_ = t;
-  const double a = detail::one_minus_exp_neg(dt / s_.window);
   if (!have_gyro_) gyro_ms_ = rate.squaredNorm();
   have_gyro_ = true;
-  gyro_ms_ += a * (rate.squaredNorm() - gyro_ms_);
-  gyro_weight_ += dt;
+  gyro_block_.dt += dt;
+  gyro_block_.rate2 += dt * rate.squaredNorm();
+  if (gyro_block_.dt >= s_.block) fold_gyro_block();
+}
+
+void PlacementClassifier::fold_accel_block() noexcept {
+  const AccelBlock& b = accel_block_;
+  if (b.dt > 0.0) {
+    const double a = detail::one_minus_exp_neg(b.dt / s_.window);
+    f_.up += a * (b.up / b.dt - f_.up);
+    accel_ms_ += a * (b.dev2 / b.dt - accel_ms_);
+    f_.weight += b.dt;
+  }
+  accel_block_ = {};
+}
+
+void PlacementClassifier::fold_gyro_block() noexcept {
+  const GyroBlock& b = gyro_block_;
+  if (b.dt > 0.0) {
+    const double a = detail::one_minus_exp_neg(b.dt / s_.window);
+    gyro_ms_ += a * (b.rate2 / b.dt - gyro_ms_);
+    gyro_weight_ += b.dt;
+  }
+  gyro_block_ = {};
+}
+
+PlacementFeatures PlacementClassifier::features() const noexcept {
+  // A copy with the open blocks folded in: the features are those of every sample so far.
+  PlacementClassifier c = *this;
+  c.fold_accel_block();
+  c.fold_gyro_block();
+  PlacementFeatures f = c.f_;
+  f.accel_rms = std::sqrt(c.accel_ms_);
+  f.gyro_rms = c.have_gyro_ ? std::sqrt(c.gyro_ms_) : 0.0;
+  return f;
 }
 
 void PlacementClassifier::update_heel_strike(double prominence) {
@@ -44,8 +80,9 @@ void PlacementClassifier::update_heel_strike(double prominence) {
 
 PlacementDecision PlacementClassifier::decide() const {
   if (s_.forced != Placement::unknown) return {s_.forced, 1.0};
-  if (f_.weight < 0.5 * s_.window) return {};
-  return decide(features(), s_);
+  const PlacementFeatures f = features();
+  if (f.weight < 0.5 * s_.window) return {};
+  return decide(f, s_);
 }
 
 PlacementDecision PlacementClassifier::decide(const PlacementFeatures& f,

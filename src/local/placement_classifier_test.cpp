@@ -151,5 +151,44 @@ TEST(PlacementClassifier, FeaturesFromAStaticScreenUpPhone) {
   EXPECT_EQ(c.decide().placement, Placement::unknown);
 }
 
+TEST(PlacementClassifier, BlockAveragesFollowThePerSampleAverages) {
+  // A phone rocking at the stride frequency, rate and tilt varying within every block: the
+  // block-wise exponential average (PlacementSettings::block, 0.1 s) stays within 0.2% of the
+  // per-sample one (block 0; bound: block / window = 2.5%, measured ~0.01%), and the open block
+  // counts at once (features()).
+  PlacementSettings per_sample;
+  per_sample.block = 0.0;
+  PlacementClassifier blocks, samples(per_sample);
+  const auto feed = [&](double t) {
+    const double rock = std::sin(2.0 * 3.14159265358979 * 0.9 * t);
+    const Vec3 up = Vec3(0.3 * rock, 0.8, 0.5).normalized();
+    const Vec3 a = (9.80665 + 2.0 * rock) * up;
+    const Vec3 w(1.5 * rock, 0.2, 0.5 * rock * rock);
+    for (PlacementClassifier* c : {&blocks, &samples}) {
+      c->update_accelerometer(t, a, up);
+      c->update_gyroscope(t + 0.004, w);
+    }
+  };
+  for (int k = 0; k <= 1003; ++k) {
+    feed(0.01 * k + 0.002 * std::sin(1.7 * k));  // jittered 100 Hz
+    if (k % 97 != 0 || k == 0) continue;
+    const PlacementFeatures fb = blocks.features(), fs = samples.features();
+    EXPECT_NEAR(fb.weight, fs.weight, 1e-9) << k;  // the open block is counted
+    EXPECT_NEAR(fb.gyro_rms, fs.gyro_rms, 0.002 * fs.gyro_rms) << k;
+    EXPECT_NEAR(fb.accel_rms, fs.accel_rms, 0.002 * fs.accel_rms) << k;
+    EXPECT_LT((fb.up - fs.up).norm(), 0.002) << k;
+  }
+  // Constant input: the same averages either way.
+  PlacementClassifier cb, cs(per_sample);
+  for (int k = 0; k <= 300; ++k)
+    for (PlacementClassifier* c : {&cb, &cs}) {
+      c->update_accelerometer(0.01 * k, Vec3(0.0, 9.0, 4.0), Vec3(0.0, 0.9, 0.4));
+      c->update_gyroscope(0.01 * k, Vec3(0.3, 0.0, 0.0));
+    }
+  EXPECT_NEAR(cb.features().gyro_rms, cs.features().gyro_rms, 1e-12);
+  EXPECT_NEAR(cb.features().accel_rms, cs.features().accel_rms, 1e-12);
+  EXPECT_LT((cb.features().up - cs.features().up).norm(), 1e-12);
+}
+
 }  // namespace
 }  // namespace walkcompass

@@ -34,26 +34,37 @@ class PlacementClassifier {
   void update_heel_strike(double prominence);
   void reset();
 
-  /// The current features (the RMS values are taken from their running mean squares here, not
-  /// at every sample: the square roots are needed a few times a second).
-  [[nodiscard]] PlacementFeatures features() const noexcept {
-    PlacementFeatures f = f_;
-    f.accel_rms = std::sqrt(accel_ms_);
-    f.gyro_rms = have_gyro_ ? std::sqrt(gyro_ms_) : 0.0;
-    return f;
-  }
+  /// The current features, the samples of the block not yet folded in included (the RMS values
+  /// are taken from their running mean squares here, not at every sample: the square roots are
+  /// needed a few times a second).
+  [[nodiscard]] PlacementFeatures features() const noexcept;
   [[nodiscard]] PlacementDecision decide() const;
   /// The rules alone, on given features (for tests and analysis).
   [[nodiscard]] static PlacementDecision decide(const PlacementFeatures& f,
                                                 const PlacementSettings& s);
 
  private:
+  // Time-weighted sums of the samples since the last exponential step (PlacementSettings::block).
+  struct AccelBlock {
+    double dt = 0.0;            // s
+    Vec3 up = Vec3::Zero();     // s
+    double dev2 = 0.0;          // s (m/s^2)^2
+  };
+  struct GyroBlock {
+    double dt = 0.0;    // s
+    double rate2 = 0.0; // s (rad/s)^2
+  };
+  void fold_accel_block() noexcept;
+  void fold_gyro_block() noexcept;
+
   PlacementSettings s_;
   PlacementFeatures f_;
   double last_accel_t_ = -1.0;
   double last_gyro_t_ = -1.0;
   double gyro_ms_ = 0.0, accel_ms_ = 0.0, gyro_weight_ = 0.0;
   bool have_gyro_ = false;
+  AccelBlock accel_block_;
+  GyroBlock gyro_block_;
 };
 
 }  // namespace walkcompass
