@@ -55,6 +55,13 @@ Quat renormalised(const Quat& q) {
   return Quat(k * q.w(), k * q.x(), k * q.y(), k * q.z());
 }
 
+// The rotation that takes the measured up onto +z, out of line: inlined, Quat::FromTwoVectors
+// (with its SVD for opposite vectors) gave update_accelerometer a ~1 kB stack frame and spills on
+// the path every sample takes (docs/performance.md).
+[[gnu::noinline, gnu::cold]] Quat levelling_rotation(const Vec3& measured_up) {
+  return Quat::FromTwoVectors(measured_up, Vec3::UnitZ());
+}
+
 }  // namespace
 
 AttitudeFilter::AttitudeFilter(const AttitudeSettings& settings) : s_(settings) {}
@@ -96,10 +103,9 @@ void AttitudeFilter::update_gyroscope(double t, const Vec3& rate) {
 Vec3 AttitudeFilter::update_accelerometer(double t, const Vec3& specific_force) {
   const double norm = specific_force.norm();
   if (!(norm > 1e-6)) return up_in_device();
-  const Vec3 measured_up = specific_force / norm;
   if (!initialised_) {
     // Level the frame on the first reading; yaw is arbitrary (zero).
-    q_ = Quat::FromTwoVectors(measured_up, Vec3::UnitZ());
+    q_ = levelling_rotation(specific_force / norm);
     first_t_ = t;
     last_accel_t_ = t;
     initialised_ = true;
@@ -110,14 +116,18 @@ Vec3 AttitudeFilter::update_accelerometer(double t, const Vec3& specific_force) 
   if (!(dt > 0.0)) return up_in_device();
   dt = std::min(dt, s_.max_dt);
   // Mahony: the error is the rotation that brings the predicted up onto the measured one.
+  // error = (f / |f|) x predicted up, weighted: readings far from 1 g carry the limb's own
+  // acceleration, so trust them less, weight = 1 / (1 + ((|f| - g) / rejection)^2). The
+  // normalisation and the weight share one division: weight / |f| = r^2 / (|f| (r^2 + (|f| - g)^2)).
   Vec3 predicted_up = up_in_device();
-  const Vec3 error = measured_up.cross(predicted_up);
-  // Readings far from 1 g carry the limb's own acceleration: trust them less.
-  const double deviation = std::abs(norm - kGravity) / s_.accel_rejection;
-  const double weight = 1.0 / (1.0 + deviation * deviation);
+  const Vec3 error_times_norm = specific_force.cross(predicted_up);
+  const double r2 = s_.accel_rejection * s_.accel_rejection;
+  const double excess = norm - kGravity;
+  const double weight_per_norm = r2 / (norm * (r2 + excess * excess));
   double gain = (t - first_t_ < s_.initial_time) ? s_.initial_gain : s_.gain;
   if (!have_gyro_) gain = std::max(gain, s_.accel_only_gain);  // nothing else to follow
-  const Vec3 correction = gain * weight * dt * error;  // rad, rotation vector, device frame
+  const Vec3 weighted_error = (weight_per_norm * dt) * error_times_norm;  // rad/s per 1/s gain
+  const Vec3 correction = gain * weighted_error;  // rad, rotation vector, device frame
   if (!have_gyro_ || !correction_.isZero(0.0)) {
     // No gyroscope to carry it, or the last correction is still waiting (no gyroscope sample
     // since the previous accelerometer sample: a gap, or a slower gyroscope): apply now.
@@ -131,7 +141,7 @@ Vec3 AttitudeFilter::update_accelerometer(double t, const Vec3& specific_force) 
     correction_ = correction;
   }
   if (have_gyro_) {
-    bias_ -= s_.integral_gain * weight * dt * error;
+    bias_ -= s_.integral_gain * weighted_error;
     for (int i = 0; i < 3; ++i) bias_[i] = std::clamp(bias_[i], -s_.max_bias, s_.max_bias);
   }
   return predicted_up;

@@ -127,6 +127,14 @@ struct GlobalDirection::Impl {
   double comp_alpha = 0.0;
   double track_alpha = 0.0;  // rad, north in the levelled frame (tracking filter)
   double track_drift = 0.0;  // rad/s, its drift
+  Vec3 north_block_sum = Vec3::Zero();  // µT, levelled field summed since the filters' last step
+  double north_step_t = 0.0;            // s, time of that step
+  double north_block_end = 0.0;         // s, the next step at the first sample from then on
+  // End of the block (on the grid of s.north_block) after time t; with blocks of 0, t itself.
+  [[nodiscard]] double next_block_end(double t) const {
+    if (!(s.north_block > 0.0)) return t;
+    return (std::floor(t / s.north_block) + 1.0) * s.north_block;
+  }
   // fusion / imt
   HeadingKalman kf;
   std::optional<double> last_fix_t;
@@ -176,6 +184,7 @@ struct GlobalDirection::Impl {
     have_mag = false;
     have_comp = false;
     track_alpha = track_drift = 0.0;
+    north_block_sum.setZero();
     kf = HeadingKalman{};
     last_fix_t.reset();
     window.clear();
@@ -364,20 +373,37 @@ struct GlobalDirection::Impl {
       compass_sum -= compass.front().level;
       compass.pop_front();
     }
-    // complementary
-    // azimuth(level) per sample: atan2_fast (a few ulp from std::atan2, a third of its cost).
-    const double raw = detail::atan2_fast(level.x(), level.y());
+    // Azimuths by atan2_fast (a few ulp from std::atan2, a third of its cost). Only the selected
+    // source's filter runs (north() reads no other).
     if (!have_comp) {
-      comp_alpha = track_alpha = raw;
+      comp_alpha = track_alpha = detail::atan2_fast(level.x(), level.y());
       track_drift = 0.0;
       have_comp = true;
-    } else {
-      const double dt = std::clamp(t - last_mag_t, 0.0, 1.0);
-      // Only the selected source's filter runs (north() reads no other).
-      if (s.source == NorthSource::complementary)
-        comp_alpha = wrap_pi(comp_alpha + std::min(dt / s.complementary_tau, 1.0) * wrap_pi(raw - comp_alpha));
-      else if (s.source == NorthSource::tracking)
-        track(raw, dt);
+      north_block_sum.setZero();
+      north_step_t = t;
+      north_block_end = next_block_end(t);
+    } else if (s.source == NorthSource::complementary) {
+      // The baseline as issue 3 defines it: one step per sample.
+      const double raw = detail::atan2_fast(level.x(), level.y());
+      const double dt = std::clamp(t - north_step_t, 0.0, 1.0);
+      comp_alpha = wrap_pi(comp_alpha + std::min(dt / s.complementary_tau, 1.0) * wrap_pi(raw - comp_alpha));
+      north_step_t = t;
+    } else if (s.source == NorthSource::tracking) {
+      // One step per block of samples (s.north_block) on the azimuth of their mean levelled
+      // field. (Their mean unit horizontal direction, each sample counting alike as in one step
+      // per sample, scored the same on the corpus, within 0.1 deg, at a square root and a
+      // division more per sample.) Blocks end on a fixed time grid, so that which samples
+      // share a block does not depend on where the trace starts (a raw recording and its
+      // corpus copy, shifted by 0.07 ms, differed by up to 2.5 deg with blocks counted from
+      // their first sample: RawReadersEqualNative).
+      north_block_sum += level;
+      if (t >= north_block_end) {
+        track(detail::atan2_fast(north_block_sum.x(), north_block_sum.y()),
+              std::clamp(t - north_step_t, 0.0, 1.0));
+        north_block_sum.setZero();
+        north_step_t = t;
+        north_block_end = next_block_end(t);
+      }
     }
     if (s.source == NorthSource::fusion ||
         (sink && (s.source == NorthSource::compass || s.source == NorthSource::complementary ||

@@ -154,6 +154,28 @@ TEST(GlobalDirection, TrackingFollowsTheFramesYawDriftWithoutTheComplementarysLa
   EXPECT_LT(err[1], 0.5);
 }
 
+TEST(GlobalDirection, TrackingInBlocksFollowsThePerSampleFilter) {
+  // The tracking filter steps once per 0.1 s block of samples (north_block) on the block's mean
+  // field: against one step per sample (block 0), the same north within 0.15 deg on a field
+  // that wanders fast (drift plus a 6 deg swing every 4 s: up to 10 deg/s; 50 Hz, jittered),
+  // asked at block ends and inside a block; 2 s blocks, for contrast, lag visibly.
+  const auto run = [](double block, double t_end) {
+    GlobalDirectionSettings st;
+    st.source = NorthSource::tracking;
+    st.north_block = block;
+    GlobalDirection gd(st);
+    for (int k = 0; 0.02 * k < t_end; ++k) {
+      const double t = 0.02 * k + 0.003 * std::sin(2.3 * k);
+      gd.update_magnetometer(t, earth(20.0 + 0.3 * t + 6.0 * std::sin(1.57 * t)), Quat::Identity());
+    }
+    return heading_of_y(gd, t_end);
+  };
+  for (double t_end : {30.0, 61.3, 90.0}) {
+    EXPECT_LT(diff_deg(run(0.1, t_end), run(0.0, t_end)), 0.15) << t_end;
+    EXPECT_GT(diff_deg(run(2.0, t_end), run(0.0, t_end)), 0.3) << t_end;  // the test can tell
+  }
+}
+
 TEST(GlobalDirection, TrackingIsTheDefaultNorthOfTheEstimator) {
   EXPECT_EQ(EstimatorSettings{}.global.source, NorthSource::tracking);
 }

@@ -55,6 +55,11 @@ struct GlobalDirectionSettings {
   double tracking_time = 15.0;
   double tracking_max_drift = 0.2;   ///< rad/s, clamp of its drift (iOS gyroscopes: up to 0.1)
   double tracking_sigma_deg = 10.0;  ///< deg, stated 1-sigma of the tracking filter's north
+  /// s: the tracking filter steps once per block of magnetometer samples this long, on the
+  /// azimuth of the block's mean levelled field, instead of once per sample (one azimuth per
+  /// block: docs/performance.md). Far below its time, `tracking_time`; 0 = every sample. (The
+  /// complementary baseline keeps one step per sample.)
+  double north_block = 0.1;
   // Fusion (Kalman) tunables, each with its unit:
   double yaw_bias_noise = 1e-4;     ///< rad/s/sqrt(s), random walk of the frame's yaw drift
   double north_noise = 1e-3;        ///< rad/sqrt(s), random walk of north in the frame
