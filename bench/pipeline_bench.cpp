@@ -10,6 +10,8 @@
 //   BM_Madgwick/minutes:10         the same stream through a Madgwick MARG filter (one update
 //                                  per gyroscope sample, latest accelerometer and magnetometer)
 //   BM_MadgwickUpdate              one Madgwick update alone (ns per update)
+//   BM_ImtSearch/refine:0|1        one IMT search (imt::solve) on one triplet; 1: with magnitude
+//                                  refinements
 //   BM_StepEvent/minutes:10        the pipeline with every push timed: the pushes that emit an
 //                                  event against the others (marginal cost of one step event)
 //   BM_PipelineScaling/minutes:M   the pipeline on walks of M = 1, 10, 60 minutes (linear growth)
@@ -27,6 +29,7 @@
 #include "madgwick.hpp"
 #include "walkcompass/walkcompass.h"
 #include "walkcompass/estimator.hpp"
+#include "walkcompass/global/imt.hpp"
 #include "walkcompass/sim/simulator.hpp"
 #include "walkcompass/trace.hpp"
 
@@ -199,6 +202,37 @@ void BM_MadgwickUpdate(benchmark::State& state) {
   }
 }
 BENCHMARK(BM_MadgwickUpdate)->ComputeStatistics("min", min_of);
+
+// (b') One IMT search (paper section 4.3, Algorithm 1; walkcompass::imt::solve) on one triplet:
+// the paper's model, Earth field (48 µT, dip 60 deg) plus the field of one far interferer
+// pointing at the phone (12 µT), three positions 0.4 m apart; 1 deg candidates, local minima
+// refined to 0.05 deg. range(0) = 1: the magnitude-refinement variant (no locus jump tolerated,
+// so the magnitude is reduced several times before the locus is regular: the expensive case).
+void BM_ImtSearch(benchmark::State& state) {
+  using namespace walkcompass;
+  imt::ImtSettings st;
+  st.field_ut = 48.0;
+  st.dip_deg = 60.0;
+  if (state.range(0) == 1) {
+    st.max_jump_share = 0.0;
+    st.min_field_fraction = 0.3;
+  }
+  const Vec3 g = imt::earth_vector(st.field_ut, st.dip_deg, 37.0 * 3.14159265358979 / 180.0);
+  const Vec3 source(5.0, 8.0, 1.0);
+  std::array<imt::ImtSample, 3> tri;
+  for (int k = 0; k < 3; ++k) {
+    const Vec3 p(0.05 * k, 0.4 * k, 0.0);
+    tri[static_cast<std::size_t>(k)] = {0.3 * k, g + 12.0 * (p - source).normalized(), p};
+  }
+  int refinements = 0;
+  for (auto _ : state) {
+    const auto fix = imt::solve(tri, 1.0, st);
+    benchmark::DoNotOptimize(fix);
+    refinements = fix ? fix->refinements : -1;
+  }
+  state.counters["refinements"] = refinements;
+}
+BENCHMARK(BM_ImtSearch)->ComputeStatistics("min", min_of)->Arg(0)->Arg(1)->ArgName("refine");
 
 // (c) Cost of one step event: every push is timed (steady_clock, wall); the pushes after which an
 // event can be polled (they run the step's window extraction, direction rule and median filter)

@@ -117,6 +117,10 @@ amortised = pipe["cpu_time"] * 1e6 / pipe["events"]  # ms -> ns
 print(f"| one step event, amortised (pipeline CPU time / events), ns | {ns(amortised)} |")
 print(f"| share of the pipeline's time that the step events add (marginal x events) | "
       f"{100 * ev['marginal_ns_per_event'] * pipe['events'] / (pipe['cpu_time'] * 1e6):.0f}% |")
+imt0, imt1 = med.get("BM_ImtSearch/refine:0"), med.get("BM_ImtSearch/refine:1")
+if imt0 and imt1:
+    print(f"| one IMT search (imt::solve, one triplet, 1 deg candidates), us | {imt0['cpu_time'] / 1e3:.1f} "
+          f"(with {int(imt1['refinements'])} magnitude refinements: {imt1['cpu_time'] / 1e3:.1f}) |")
 print(f"| heap allocations per sample / per event (after construction) | "
       f"{al['allocs_per_sample']:.3f} / {al['allocs_per_event']:.1f} |")
 print(f"| pipeline, 10 min of walking, ms CPU | {pipe['cpu_time']:.1f} |")
