@@ -143,7 +143,8 @@ std::optional<Eigen::Vector2d> vertical_covariance(const StepWindow& w, double l
     if (j + 1 >= smp.size() || smp[j].t > tj) continue;
     const double span = smp[j + 1].t - smp[j].t;
     const double a = span > 0.0 ? (tj - smp[j].t) / span : 0.0;
-    const double up = (1.0 - a) * w.accel(j).z() + a * w.accel(j + 1).z();
+    // (The levelling is affine: level the interpolated sample once rather than both ends.)
+    const double up = w.levelled((1.0 - a) * smp[j].accel + a * smp[j + 1].accel).z();
     const double dw = sample_weight(smp, i);
     const Eigen::Vector2d h = w.accel(i).head<2>();
     sum_hu += dw * up * h;

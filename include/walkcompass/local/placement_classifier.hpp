@@ -7,8 +7,6 @@
 // on the other (docs/accuracy.md, "Placement").
 #pragma once
 
-#include <cmath>
-
 #include "walkcompass/settings.hpp"
 
 namespace walkcompass {

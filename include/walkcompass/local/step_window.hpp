@@ -40,10 +40,14 @@ struct StepWindow {
 
   /// Sample i's acceleration as the direction rules use it (m/s^2, levelled frame, gravity
   /// removed), the pending levelling applied.
-  [[nodiscard]] Vec3 accel(std::size_t i) const noexcept {
-    if (levelling == nullptr) return samples[i].accel;
+  [[nodiscard]] Vec3 accel(std::size_t i) const noexcept { return levelled(samples[i].accel); }
+
+  /// Any acceleration of this window's levelled frame (e.g. one interpolated between samples)
+  /// with the pending levelling applied.
+  [[nodiscard]] Vec3 levelled(const Vec3& accel) const noexcept {
+    if (levelling == nullptr) return accel;
     Vec3 a;
-    a.noalias() = levelling->rotation * samples[i].accel;
+    a.noalias() = levelling->rotation * accel;
     a += levelling->offset;
     return a;
   }
