@@ -143,11 +143,11 @@ struct EstimatorSettings {
   StepDetectorSettings steps;
   LocalDirectionSettings local;
   PlacementSettings placement;
-  /// Global heading (paper section 4.3). The default north source is the drift-tracking gyro +
-  /// compass filter: on the corpus its north was the most accurate (docs/global.md).
+  /// Global heading (paper section 4.3). The default north source is the robust window fit:
+  /// on the corpus its north was the most accurate (docs/global.md, "Robust window").
   GlobalDirectionSettings global = [] {
     GlobalDirectionSettings g;
-    g.source = NorthSource::tracking;
+    g.source = NorthSource::robust;
     return g;
   }();
   double history = 5.0;      ///< s, samples kept for the step windows (bounds the memory)

@@ -171,7 +171,7 @@ TEST(EstimatorGlobal, HeadingFilledWithMagnetometerAndNorthIsHorizontalUnit) {
     EXPECT_GT(*e.heading_sigma_deg, 0.0);
     EXPECT_NEAR(e.north_device->norm(), 1.0, 1e-9);
     EXPECT_NEAR(e.north_device->dot(e.gravity_dir), 0.0, 1e-6);
-    EXPECT_EQ(e.north_source, "tracking");
+    EXPECT_EQ(e.north_source, "robust");
   }
   EXPECT_GT(with_heading, events.size() / 2);
 }

@@ -101,13 +101,14 @@ std::string_view to_string(NorthSource s) noexcept {
     case NorthSource::fusion: return "fusion";
     case NorthSource::imt: return "imt";
     case NorthSource::tracking: return "tracking";
+    case NorthSource::robust: return "robust";
   }
   return "fusion";
 }
 
 std::optional<NorthSource> north_source_from_string(std::string_view s) noexcept {
   for (NorthSource n : {NorthSource::compass, NorthSource::complementary, NorthSource::fusion,
-                        NorthSource::imt, NorthSource::tracking}) {
+                        NorthSource::imt, NorthSource::tracking, NorthSource::robust}) {
     if (s == to_string(n)) return n;
   }
   return std::nullopt;
@@ -127,6 +128,7 @@ struct GlobalDirection::Impl {
   double comp_alpha = 0.0;
   double track_alpha = 0.0;  // rad, north in the levelled frame (tracking filter)
   double track_drift = 0.0;  // rad/s, its drift
+  RobustNorth robust;        // NorthSource::robust (the tracking loop runs beside it)
   Vec3 north_block_sum = Vec3::Zero();  // µT, levelled field summed since the filters' last step
   double north_step_t = 0.0;            // s, time of that step
   double north_block_end = 0.0;         // s, the next step at the first sample from then on
@@ -167,6 +169,7 @@ struct GlobalDirection::Impl {
   explicit Impl(const GlobalDirectionSettings& st)
       : s(st),
         compass(capacity_for(st.compass_average)),
+        robust(st.robust),
         window(capacity_for(st.fusion_window)),
         ref_buf(static_cast<std::size_t>(std::ceil(st.reference_memory /
                                                    std::max(st.fusion_interval, 0.01))) + 8) {
@@ -184,6 +187,7 @@ struct GlobalDirection::Impl {
     have_mag = false;
     have_comp = false;
     track_alpha = track_drift = 0.0;
+    robust.reset();
     north_block_sum.setZero();
     kf = HeadingKalman{};
     last_fix_t.reset();
@@ -388,7 +392,7 @@ struct GlobalDirection::Impl {
       const double dt = std::clamp(t - north_step_t, 0.0, 1.0);
       comp_alpha = wrap_pi(comp_alpha + std::min(dt / s.complementary_tau, 1.0) * wrap_pi(raw - comp_alpha));
       north_step_t = t;
-    } else if (s.source == NorthSource::tracking) {
+    } else if (s.source == NorthSource::tracking || s.source == NorthSource::robust) {
       // One step per block of samples (s.north_block) on the azimuth of their mean levelled
       // field. (Their mean unit horizontal direction, each sample counting alike as in one step
       // per sample, scored the same on the corpus, within 0.1 deg, at a square root and a
@@ -404,10 +408,11 @@ struct GlobalDirection::Impl {
         north_step_t = t;
         north_block_end = next_block_end(t);
       }
+      if (s.source == NorthSource::robust) robust.update(t, level, track_drift);
     }
     if (s.source == NorthSource::fusion ||
         (sink && (s.source == NorthSource::compass || s.source == NorthSource::complementary ||
-                  s.source == NorthSource::tracking))) {
+                  s.source == NorthSource::tracking || s.source == NorthSource::robust))) {
       if (window.full()) window.pop_front();
       window.push_back(MagSample{t, level});
       while (!window.empty() && window.front().t < t - s.fusion_window) window.pop_front();
@@ -465,6 +470,11 @@ struct GlobalDirection::Impl {
       case NorthSource::tracking:
         if (!have_comp) return std::nullopt;
         return std::pair{track_alpha, s.tracking_sigma_deg * kDeg};
+      case NorthSource::robust:
+        // Until its first reading (one bucket), the tracking loop's north.
+        if (const auto a = robust.azimuth(t)) return std::pair{*a, robust.sigma()};
+        if (!have_comp) return std::nullopt;
+        return std::pair{track_alpha, s.tracking_sigma_deg * kDeg};
       case NorthSource::fusion:
       case NorthSource::imt: {
         if (!kf.init) return std::nullopt;
@@ -514,7 +524,7 @@ std::optional<GlobalHeading> GlobalDirection::heading(double t, const Vec3& walk
   const Vec3 north_level(std::sin(n->first), std::cos(n->first), 0.0);
   h.north_device = (device_to_level.conjugate() * north_level).normalized();
   if (m.s.source == NorthSource::compass || m.s.source == NorthSource::complementary ||
-      m.s.source == NorthSource::tracking) {
+      m.s.source == NorthSource::tracking || m.s.source == NorthSource::robust) {
     h.fix_age_s = 0.0;
   } else if (m.last_fix_t) {
     h.fix_age_s = std::max(0.0, t - *m.last_fix_t);

@@ -176,8 +176,8 @@ TEST(GlobalDirection, TrackingInBlocksFollowsThePerSampleFilter) {
   }
 }
 
-TEST(GlobalDirection, TrackingIsTheDefaultNorthOfTheEstimator) {
-  EXPECT_EQ(EstimatorSettings{}.global.source, NorthSource::tracking);
+TEST(GlobalDirection, RobustIsTheDefaultNorthOfTheEstimator) {
+  EXPECT_EQ(EstimatorSettings{}.global.source, NorthSource::robust);
 }
 
 TEST(GlobalDirection, NoHeadingWithoutMagnetometerAndSourceNames) {
@@ -226,7 +226,7 @@ TEST(GlobalDirection, SimulatedCorridorWithDipoles) {
   std::map<NorthSource, eval::HeadingGroup> by;
   std::map<NorthSource, double> fix_median;
   for (NorthSource src : {NorthSource::compass, NorthSource::complementary, NorthSource::fusion,
-                          NorthSource::imt, NorthSource::tracking}) {
+                          NorthSource::imt, NorthSource::tracking, NorthSource::robust}) {
     gs.source = src;
     auto ev = events;
     attach_headings(ev, headings_for(tr, ev, gs));
@@ -264,6 +264,12 @@ TEST(GlobalDirection, SimulatedCorridorWithDipoles) {
     std::cout << "TARGET NOT MET (issue 3): simulated corridor, fusion north at fixes, median "
               << fix_median[NorthSource::fusion] << " deg > 3\n";
   EXPECT_LE(fix_median[NorthSource::fusion], 4.5);
+  // The robust window fit (the default) leaves the stretches beside the dipoles out: a lower
+  // median than the compass, the complementary and the tracking loop (measured 2.8 against
+  // 4.7, 4.1 and 5.0 deg).
+  EXPECT_LT(by[NorthSource::robust].north_only.median, by[NorthSource::complementary].north_only.median);
+  EXPECT_LT(by[NorthSource::robust].north_only.median, by[NorthSource::tracking].north_only.median);
+  EXPECT_LT(by[NorthSource::robust].north_only.median, c.north_only.median);
   // Smoothed offline: the whole walk within the target.
   EXPECT_LE(sm[0].north_only.median, 3.0);
   // IMT with the clean-field rule (beside the dipoles it triangulates, elsewhere the field is
@@ -287,7 +293,9 @@ TEST(GlobalDirection, SimulatedCorridorWithDipoles) {
             << by[NorthSource::complementary].north_only.median << " / "
             << by[NorthSource::complementary].north_only.p90 << ", tracking "
             << by[NorthSource::tracking].north_only.median << " / "
-            << by[NorthSource::tracking].north_only.p90 << ", fusion " << f.north_only.median
+            << by[NorthSource::tracking].north_only.p90 << ", robust "
+            << by[NorthSource::robust].north_only.median << " / "
+            << by[NorthSource::robust].north_only.p90 << ", fusion " << f.north_only.median
             << " / " << f.north_only.p90 << " (at fixes " << fix_median[NorthSource::fusion]
             << "), fusion smoothed " << sm[0].north_only.median << " / " << sm[0].north_only.p90
             << ", imt " << by[NorthSource::imt].north_only.median << " (at fixes "

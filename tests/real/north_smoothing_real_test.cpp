@@ -3,6 +3,7 @@
 // capture, causal complementary vs the same readings smoothed forward and backward. Label "real".
 #include <gtest/gtest.h>
 
+#include <iostream>
 #include <map>
 
 #include "corpus.hpp"
@@ -53,16 +54,22 @@ TEST(InriaNorthSmoothing, SmoothedNorthBeatsTheCausalOneAndReachesTheNoDistTarge
   EXPECT_LE(pooled(smoothed, false).median, 3.0);
 }
 
-// The default north (drift tracking, docs/global.md "Drift tracking") against the plain
-// complementary baseline, causal, north alone, per placement and disturbance: better where the
-// gyroscope's drift dominates (no disturbance, every placement), and issue 3's no-disturbance
-// target (median <= 3 deg) met in the palm and the pocket.
-TEST(InriaNorthTracking, BeatsTheComplementaryWithoutDisturbanceAndMeetsTheTarget) {
+// The north sources against the plain complementary baseline, causal, north alone (the true
+// local direction with the event's north), per placement and disturbance, placement given.
+// - The drift-tracking loop (docs/global.md "Drift tracking"): better where the gyroscope's
+//   drift dominates (no disturbance, every placement); the no-disturbance target (median <= 3
+//   deg) in the palm and the pocket.
+// - The robust window fit, the default (docs/global.md "Robust window"): better than the
+//   complementary on every row but the disturbed palm (measured 6.4 against 5.3 deg), better
+//   than the tracking loop on the disturbed pocket, ear and swing (75th percentile) and on the
+//   sum of the 8 medians; the no-disturbance target in the palm and the pocket.
+TEST(InriaNorthSources, TrackingAndRobustAgainstTheComplementaryAndTheTargets) {
   WALKCOMPASS_REQUIRE_CORPUS("inria-attitude");
+  const NorthSource sources[] = {NorthSource::complementary, NorthSource::tracking, NorthSource::robust};
   std::map<NorthSource, std::vector<eval::TraceResult>> by;
   for (const auto& dir : io::find_traces(testing::corpus_root() + "/inria-attitude")) {
     const Trace trace = io::read_trace(dir);
-    for (NorthSource src : {NorthSource::complementary, NorthSource::tracking}) {
+    for (NorthSource src : sources) {
       EstimatorSettings s;
       s.placement.forced = trace.meta.placement;
       s.global.source = src;
@@ -70,7 +77,7 @@ TEST(InriaNorthTracking, BeatsTheComplementaryWithoutDisturbanceAndMeetsTheTarge
       by[src].push_back(eval::evaluate_trace(trace, run_estimator(trace, s)));
     }
   }
-  auto median = [](const std::vector<eval::TraceResult>& traces, Placement p, bool dist) {
+  auto stats = [](const std::vector<eval::TraceResult>& traces, Placement p, bool dist) {
     std::vector<double> e;
     for (const auto& t : traces) {
       if (t.magnetic_disturbance != dist || t.meta_placement != p) continue;
@@ -78,16 +85,38 @@ TEST(InriaNorthTracking, BeatsTheComplementaryWithoutDisturbanceAndMeetsTheTarge
         if (h.north_only_error_deg) e.push_back(*h.north_only_error_deg);
     }
     EXPECT_GT(e.size(), 300u);
-    return eval::heading_stats(e).median;
+    return eval::heading_stats(e);
   };
+  double sum_tracking = 0.0, sum_robust = 0.0;
   for (Placement p : {Placement::palm, Placement::pocket, Placement::ear, Placement::swing}) {
-    const double c = median(by[NorthSource::complementary], p, false);
-    const double t = median(by[NorthSource::tracking], p, false);
-    RecordProperty(std::string(to_string(p)) + "_nodist_tracking", std::to_string(t));
-    EXPECT_LT(t, c) << to_string(p);
+    for (bool dist : {false, true}) {
+      const auto c = stats(by[NorthSource::complementary], p, dist);
+      const auto t = stats(by[NorthSource::tracking], p, dist);
+      const auto r = stats(by[NorthSource::robust], p, dist);
+      const std::string row = std::string(to_string(p)) + (dist ? "_dist" : "_nodist");
+      RecordProperty(row + "_tracking", std::to_string(t.median));
+      RecordProperty(row + "_robust", std::to_string(r.median));
+      std::cout << row << " north only, median / p75: complementary " << c.median << " / " << c.p75
+                << ", tracking " << t.median << " / " << t.p75 << ", robust " << r.median << " / "
+                << r.p75 << "\n";
+      sum_tracking += t.median;
+      sum_robust += r.median;
+      if (!dist) {
+        EXPECT_LT(t.median, c.median) << row;
+      }
+      if (!(dist && p == Placement::palm)) {
+        EXPECT_LT(r.median, c.median) << row;
+      }
+      if (dist && p != Placement::palm) {
+        EXPECT_LT(r.p75, t.p75) << row;
+      }
+    }
   }
-  EXPECT_LE(median(by[NorthSource::tracking], Placement::palm, false), 3.0);
-  EXPECT_LE(median(by[NorthSource::tracking], Placement::pocket, false), 3.0);
+  EXPECT_LT(sum_robust, sum_tracking);
+  for (NorthSource src : {NorthSource::tracking, NorthSource::robust}) {
+    EXPECT_LE(stats(by[src], Placement::palm, false).median, 3.0) << to_string(src);
+    EXPECT_LE(stats(by[src], Placement::pocket, false).median, 3.0) << to_string(src);
+  }
 }
 
 }  // namespace

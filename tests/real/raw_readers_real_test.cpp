@@ -82,6 +82,11 @@ struct Scored {
 
 Scored score(const Trace& trace) {
   EstimatorSettings s;
+  // North from the tracking loop, a linear filter, so that a difference between the readers
+  // shows at its own size. The default robust window fit is not linear: its biweight scale, set
+  // by the median of the window's residuals, amplifies the corpus's rounding (0.1 deg in the
+  // levelled field) to up to 0.8 deg at single events (nju-pdr Pocket-Walk-09-001 at 71 s).
+  s.global.source = NorthSource::tracking;
   s.global = settings_for_site(trace.meta, s.global);  // declination from the site and date
   const auto events = run_estimator(trace, s);
   return {eval::evaluate_trace(trace, events), events.size()};

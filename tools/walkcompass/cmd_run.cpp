@@ -26,7 +26,7 @@ void register_run(CLI::App& app) {
       "  heading_sigma_deg its 1-sigma, degrees (local and north sigmas in quadrature)\n"
       "  compass_heading_deg  the same walking direction with the raw compass as north\n"
       "  north_x,_y,_z     estimated magnetic north, unit vector, phone frame at t\n"
-      "  north_source      tracking | complementary | fusion | imt | compass (see --north)\n"
+      "  north_source      robust | tracking | complementary | fusion | imt | compass (see --north)\n"
       "  step_period       s, current time between heel strikes\n"
       "  impact            m/s^2, heel-strike peak height\n"
       "  flags             bit set: 1 warming up, 2 no gyroscope, 4 reset by a sensor gap,\n"

@@ -34,12 +34,14 @@ void add_estimator_options(CLI::App& cmd, EstimatorOptions& o) {
       ->check(CLI::IsMember({"auto", "gravity", "sum"}))
       ->capture_default_str();
   cmd.add_option("--north", o.north,
-                 "north source for heading_deg: tracking (gyro + compass complementary filter\n"
-                 "that also learns the gyroscope's drift, time 15 s; the default, most accurate\n"
-                 "north on the corpus), complementary (the plain baseline, tau 10 s), fusion\n"
-                 "(Kalman filter with gated, adaptive compass updates), imt (Iterative Magnetic\n"
-                 "Triangulation, paper section 4.3), compass (raw tilt-compensated magnetometer)")
-      ->check(CLI::IsMember({"tracking", "complementary", "fusion", "imt", "compass"}))
+                 "north source for heading_deg: robust (north where most compass readings of\n"
+                 "the last 60 s agree, with its drift: a Tukey-biweight fit that leaves the\n"
+                 "disturbed ones out), tracking (gyro + compass complementary filter that also\n"
+                 "learns the gyroscope's drift, time 15 s), complementary (the plain baseline,\n"
+                 "tau 10 s), fusion (Kalman filter with gated, adaptive compass updates), imt\n"
+                 "(Iterative Magnetic Triangulation, paper section 4.3), compass (raw\n"
+                 "tilt-compensated magnetometer). docs/global.md compares them")
+      ->check(CLI::IsMember({"robust", "tracking", "complementary", "fusion", "imt", "compass"}))
       ->capture_default_str();
   cmd.add_option("--imt-clean-field", o.imt_clean_field_ut,
                  "uT; with --north imt: where the field matches the WMM within this (and its\n"

@@ -17,7 +17,7 @@ struct EstimatorOptions {
   std::string placement = "auto";
   std::string anchor = "auto";
   double palm_axis_prior = LocalDirectionSettings{}.palm_axis_prior;
-  std::string north = "tracking";
+  std::string north = "robust";
   /// Offline: north smoothed forward and backward over the whole recording (reads it whole).
   bool smooth = false;
   double imt_clean_field_ut = 2.0;  ///< µT, IMT's clean-field rule (0: the paper's IMT alone)

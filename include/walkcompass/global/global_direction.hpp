@@ -16,6 +16,7 @@
 #include <string_view>
 #include <vector>
 
+#include "walkcompass/global/robust_north.hpp"
 #include "walkcompass/step_event.hpp"
 #include "walkcompass/types.hpp"
 
@@ -31,10 +32,14 @@ enum class NorthSource : std::uint8_t {
   /// bias about gravity), which a first-order one turns into a lag of bias x tau (beyond the
   /// paper; docs/global.md, "Drift tracking")
   tracking,
+  /// Robust (Tukey biweight) fit of north's azimuth and drift over the last minute of compass
+  /// readings, its scale from their own scatter: the readings where most agree, disturbed ones
+  /// left out (beyond the paper; robust_north.hpp, docs/global.md "Robust window")
+  robust,
 };
 
 [[nodiscard]] std::string_view to_string(NorthSource s) noexcept;
-/// "compass", "complementary", "fusion", "imt", "tracking"; nullopt otherwise.
+/// "compass", "complementary", "fusion", "imt", "tracking", "robust"; nullopt otherwise.
 [[nodiscard]] std::optional<NorthSource> north_source_from_string(std::string_view s) noexcept;
 
 struct GlobalDirectionSettings {
@@ -60,6 +65,9 @@ struct GlobalDirectionSettings {
   /// block: docs/performance.md). Far below its time, `tracking_time`; 0 = every sample. (The
   /// complementary baseline keeps one step per sample.)
   double north_block = 0.1;
+  /// The robust window fit (NorthSource::robust; its tracking loop above supplies a drift
+  /// candidate and north until its first reading)
+  RobustNorthSettings robust;
   // Fusion (Kalman) tunables, each with its unit:
   double yaw_bias_noise = 1e-4;     ///< rad/s/sqrt(s), random walk of the frame's yaw drift
   double north_noise = 1e-3;        ///< rad/sqrt(s), random walk of north in the frame
