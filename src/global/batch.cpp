@@ -104,11 +104,24 @@ std::vector<std::optional<GlobalHeading>> smoothed_headings_for(
   std::vector<EventFrame> frames;
   std::vector<NorthMeasurement> readings;
   auto out = forward_run(trace, events, settings, attitude, &frames, &readings);
-  const SmoothedNorth north(readings, NorthSmootherSettings::from(settings));
   const double decl = settings.have_declination ? settings.declination_deg : 0.0;
-  for (const auto& f : frames) {
+  // North at each frame: the robust source's fit centred on the event (it beat the
+  // Rauch-Tung-Striebel pass over the same readings on every Inria row's median but two:
+  // docs/global.md, "Smoothing"); every other source's readings through the RTS smoother.
+  // Frames come in event-time order (the forward run handles events so).
+  std::vector<std::optional<std::pair<double, double>>> norths(frames.size());
+  if (settings.source == NorthSource::robust) {
+    std::vector<double> times(frames.size());
+    for (std::size_t i = 0; i < frames.size(); ++i) times[i] = events[frames[i].index].t;
+    norths = centred_robust_north(readings, times, settings.robust);
+  } else {
+    const SmoothedNorth north(readings, NorthSmootherSettings::from(settings));
+    for (std::size_t i = 0; i < frames.size(); ++i) norths[i] = north.at(events[frames[i].index].t);
+  }
+  for (std::size_t i = 0; i < frames.size(); ++i) {
+    const auto& f = frames[i];
     auto& h = out[f.index];
-    const auto n = north.at(events[f.index].t);
+    const auto& n = norths[i];
     if (!h || !n) continue;
     h->heading_deg = wrap_360((std::atan2(f.walk_level.x(), f.walk_level.y()) - n->first) / kDeg + decl);
     const double sn = n->second / kDeg;

@@ -112,8 +112,16 @@ void RobustNorth::search(double t, double drift_hint) {
   const int taps = static_cast<int>(kernel_.size());
   const int m = taps / 2;
   double* const sc = scores_.data();
-  const double centres[2] = {have_fit_ ? b_ : drift_hint, drift_hint};
-  const int n_centres = std::abs(centres[0] - centres[1]) < 0.5 * s_.drift_step ? 1 : 2;
+  // Drift centres: the fit's, the hint's and none at all (a bias-corrected gyroscope's frame
+  // hardly drifts; and when a run of disturbed readings has bent the fit's slope and the hint
+  // is that slope too, as offline, no centre would be right), each once.
+  double centres[3];
+  int n_centres = 0;
+  for (const double c : {have_fit_ ? b_ : drift_hint, drift_hint, 0.0}) {
+    bool seen = false;
+    for (int i = 0; i < n_centres; ++i) seen = seen || std::abs(centres[i] - c) < 0.5 * s_.drift_step;
+    if (!seen) centres[n_centres++] = c;
+  }
   // Too few readings to tell a slope: the centres alone.
   const int offsets = static_cast<int>(readings_.size()) >= s_.min_drift_readings ? s_.drift_candidates : 0;
   double best = -1.0;

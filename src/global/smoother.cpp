@@ -121,4 +121,27 @@ std::optional<std::pair<double, double>> SmoothedNorth::at(double t) const {
   return std::pair{wrap_pi(alpha_[k] + bias_[k] * dt), std::sqrt(std::max(P(0, 0), 0.0))};
 }
 
+std::vector<std::optional<std::pair<double, double>>> centred_robust_north(
+    const std::vector<NorthMeasurement>& readings, const std::vector<double>& times,
+    const RobustNorthSettings& settings) {
+  std::vector<std::optional<std::pair<double, double>>> out(times.size());
+  // The causal fit, fed until half a window past each query time, evaluated back at that time:
+  // its window is then the one centred on it.
+  RobustNorth fit(settings);
+  const double half = 0.5 * settings.window;
+  std::size_t r = 0;
+  double last = -1e300;
+  for (std::size_t i = 0; i < times.size(); ++i) {
+    while (r < readings.size() && readings[r].t <= times[i] + half) {
+      if (readings[r].t >= last + settings.bucket - 1e-6) {  // one reading per bucket
+        fit.add_reading(readings[r].t, readings[r].azimuth_rad, fit.ready() ? fit.drift() : 0.0);
+        last = readings[r].t;
+      }
+      ++r;
+    }
+    if (const auto a = fit.azimuth(times[i])) out[i] = std::pair{*a, fit.sigma()};
+  }
+  return out;
+}
+
 }  // namespace walkcompass

@@ -75,5 +75,40 @@ TEST(SmoothedNorth, AnOutlierBurstIsDownWeighted) {
   EXPECT_LT(std::abs(angle_diff(s.at(10.0)->first, 0.2)), 0.05);
 }
 
+TEST(CentredRobustNorth, UsesTheReadingsAfterEachTimeAgainstADisturbedStart) {
+  // North at 0.5 rad; the first 15 s of readings (every 0.25 s) bent by +1 rad (the walk starts
+  // beside steel). The causal fit at t = 10 s has seen only bent readings; the centred one sees
+  // 15 s of them and 25 s of clean ones, and takes the clean mode.
+  auto r = readings(0.5, 0.0, 0.02, 120.0, 9);
+  for (auto& m : r)
+    if (m.t < 15.0) m.azimuth_rad += 1.0;
+  RobustNorth causal;
+  for (const auto& m : r)
+    if (m.t <= 10.0 && std::abs(std::remainder(m.t, 1.0)) < 1e-9) causal.add_reading(m.t, m.azimuth_rad, 0.0);
+  ASSERT_TRUE(causal.ready());
+  EXPECT_GT(std::abs(angle_diff(*causal.azimuth(10.0), 0.5)), 0.9);
+  const std::vector<double> times = {10.0, 30.0, 60.0, 119.0};
+  const auto c = centred_robust_north(r, times);
+  ASSERT_EQ(c.size(), times.size());
+  for (std::size_t i = 0; i < times.size(); ++i) {
+    ASSERT_TRUE(c[i].has_value()) << times[i];
+    EXPECT_LT(std::abs(angle_diff(c[i]->first, 0.5)), 0.02) << times[i];
+    EXPECT_GT(c[i]->second, 0.0);
+  }
+}
+
+TEST(CentredRobustNorth, FollowsADriftAndIsEmptyBeforeAnyReading) {
+  const auto r = readings(-2.0, 0.004, 0.02, 200.0, 4);
+  const std::vector<double> times = {-5.0, 20.0, 100.0, 199.0};
+  std::vector<NorthMeasurement> late(r.begin() + 40, r.end());  // from t = 10 s
+  const auto c = centred_robust_north(late, times);
+  // Before the first reading (t = 10 s) the fit is carried back along its line.
+  for (std::size_t i = 0; i < times.size(); ++i) {
+    ASSERT_TRUE(c[i].has_value());
+    EXPECT_LT(std::abs(angle_diff(c[i]->first, -2.0 + 0.004 * times[i])), 0.02) << times[i];
+  }
+  EXPECT_TRUE(centred_robust_north({}, times)[1] == std::nullopt);
+}
+
 }  // namespace
 }  // namespace walkcompass

@@ -1,6 +1,7 @@
-// Real-data check of the offline north smoother (`run --smooth`, docs/global.md "Smoothing") on
+// Real-data check of the offline north (`run --smooth`, docs/global.md "Smoothing") on
 // inria-attitude: north alone (the true local direction with the event's north) against motion
-// capture, causal complementary vs the same readings smoothed forward and backward. Label "real".
+// capture, causal vs offline for the default source (robust: its window fit centred on each
+// event instead of ending there), and the north sources against each other. Label "real".
 #include <gtest/gtest.h>
 
 #include <iostream>
@@ -14,6 +15,19 @@
 
 namespace walkcompass {
 namespace {
+
+// North-only errors (the true local direction with the event's north) of the traces of one
+// meta placement and disturbance, as statistics.
+eval::HeadingStats north_only(const std::vector<eval::TraceResult>& traces, Placement p, bool dist) {
+  std::vector<double> e;
+  for (const auto& t : traces) {
+    if (t.magnetic_disturbance != dist || t.meta_placement != p) continue;
+    for (const auto& h : t.heading_scored)
+      if (h.north_only_error_deg) e.push_back(*h.north_only_error_deg);
+  }
+  EXPECT_GT(e.size(), 300u);
+  return eval::heading_stats(e);
+}
 
 TEST(InriaNorthSmoothing, SmoothedNorthBeatsTheCausalOneAndReachesTheNoDistTarget) {
   WALKCOMPASS_REQUIRE_CORPUS("inria-attitude");
@@ -50,8 +64,17 @@ TEST(InriaNorthSmoothing, SmoothedNorthBeatsTheCausalOneAndReachesTheNoDistTarge
     EXPECT_LT(sm.median, c.median) << (dist ? "dist" : "nodist");
     EXPECT_LT(sm.p90, c.p90) << (dist ? "dist" : "nodist");
   }
-  // Issue 3's north target without disturbance: median <= 3 deg (causal: ~4.5).
+  // Issue 3's north target without disturbance: median <= 3 deg.
   EXPECT_LE(pooled(smoothed, false).median, 3.0);
+  // Per placement, offline (the default robust source: its fit centred on each event): the
+  // no-disturbance target in palm and pocket, and the disturbance target (median <= 5, p75 <= 10
+  // deg) in the pocket and, for the median, in the palm (measured 2.6 / 5.3 and 3.9 / 11.7).
+  EXPECT_LE(north_only(smoothed, Placement::palm, false).median, 3.0);
+  EXPECT_LE(north_only(smoothed, Placement::pocket, false).median, 3.0);
+  EXPECT_LE(north_only(smoothed, Placement::pocket, true).median, 5.0);
+  EXPECT_LE(north_only(smoothed, Placement::pocket, true).p75, 10.0);
+  EXPECT_LE(north_only(smoothed, Placement::palm, true).median, 5.0);
+  RecordProperty("palm_dist_smoothed_p75", std::to_string(north_only(smoothed, Placement::palm, true).p75));
 }
 
 // The north sources against the plain complementary baseline, causal, north alone (the true
@@ -77,22 +100,12 @@ TEST(InriaNorthSources, TrackingAndRobustAgainstTheComplementaryAndTheTargets) {
       by[src].push_back(eval::evaluate_trace(trace, run_estimator(trace, s)));
     }
   }
-  auto stats = [](const std::vector<eval::TraceResult>& traces, Placement p, bool dist) {
-    std::vector<double> e;
-    for (const auto& t : traces) {
-      if (t.magnetic_disturbance != dist || t.meta_placement != p) continue;
-      for (const auto& h : t.heading_scored)
-        if (h.north_only_error_deg) e.push_back(*h.north_only_error_deg);
-    }
-    EXPECT_GT(e.size(), 300u);
-    return eval::heading_stats(e);
-  };
   double sum_tracking = 0.0, sum_robust = 0.0;
   for (Placement p : {Placement::palm, Placement::pocket, Placement::ear, Placement::swing}) {
     for (bool dist : {false, true}) {
-      const auto c = stats(by[NorthSource::complementary], p, dist);
-      const auto t = stats(by[NorthSource::tracking], p, dist);
-      const auto r = stats(by[NorthSource::robust], p, dist);
+      const auto c = north_only(by[NorthSource::complementary], p, dist);
+      const auto t = north_only(by[NorthSource::tracking], p, dist);
+      const auto r = north_only(by[NorthSource::robust], p, dist);
       const std::string row = std::string(to_string(p)) + (dist ? "_dist" : "_nodist");
       RecordProperty(row + "_tracking", std::to_string(t.median));
       RecordProperty(row + "_robust", std::to_string(r.median));
@@ -114,8 +127,8 @@ TEST(InriaNorthSources, TrackingAndRobustAgainstTheComplementaryAndTheTargets) {
   }
   EXPECT_LT(sum_robust, sum_tracking);
   for (NorthSource src : {NorthSource::tracking, NorthSource::robust}) {
-    EXPECT_LE(stats(by[src], Placement::palm, false).median, 3.0) << to_string(src);
-    EXPECT_LE(stats(by[src], Placement::pocket, false).median, 3.0) << to_string(src);
+    EXPECT_LE(north_only(by[src], Placement::palm, false).median, 3.0) << to_string(src);
+    EXPECT_LE(north_only(by[src], Placement::pocket, false).median, 3.0) << to_string(src);
   }
 }
 

@@ -50,10 +50,10 @@ void add_estimator_options(CLI::App& cmd, EstimatorOptions& o) {
       ->check(CLI::NonNegativeNumber)
       ->capture_default_str();
   cmd.add_flag("--smooth", o.smooth,
-               "offline: smooth north forward and backward over the whole recording (a\n"
-               "Rauch-Tung-Striebel pass over the readings the --north source accepted), so\n"
-               "each heading also uses what came after it; not what a phone gets live. Reads\n"
-               "the recording whole (docs/global.md, Smoothing)");
+               "offline: north from the readings before AND after each step (robust: the\n"
+               "window fit centred on the step instead of ending at it; other sources: a\n"
+               "Rauch-Tung-Striebel pass over the readings they accepted); not what a phone\n"
+               "gets live. Reads the recording whole (docs/global.md, Smoothing)");
   cmd.add_option("--lat", o.lat_deg, "site latitude, degrees north (default: meta.json)")
       ->check(CLI::Range(-90.0, 90.0));
   cmd.add_option("--lon", o.lon_deg, "site longitude, degrees east (default: meta.json)")

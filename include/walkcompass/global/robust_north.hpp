@@ -44,7 +44,7 @@ struct RobustNorthSettings {
   double search_interval = 20.0;  ///< s between global searches for the mode (0: every reading)
   double search_step_deg = 3.0;   ///< deg, azimuth grid (histogram bin) of the search
   double drift_step = 0.003;      ///< rad/s, spacing of the drift candidates of the search
-  int drift_candidates = 1;       ///< candidates on each side of each centre (fit's, hint's)
+  int drift_candidates = 1;       ///< candidates on each side of each centre (fit's, hint's, 0)
   double search_scale_deg = 30.0; ///< deg, biweight scale of the search (and of the first fit)
   /// The fit's biweight scale = tukey_k x 1.4826 x MAD of the residuals (4.685: 95% efficiency
   /// for Gaussian noise), clamped to [min_scale_deg, max_scale_deg].

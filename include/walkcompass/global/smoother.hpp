@@ -40,4 +40,14 @@ class SmoothedNorth {
   std::vector<double> p_aa_, p_ab_, p_bb_; // smoothed covariance
 };
 
+/// Offline north of the robust source (`--smooth` with `--north robust`): at each query time t
+/// the robust window fit (robust_north.hpp) over the readings within half a window either side
+/// of t (centred on t, where the causal fit ends at t), from one reading per `bucket` seconds of
+/// `readings` (non-decreasing time). `times` non-decreasing; each result is north's azimuth (rad,
+/// levelled frame) and its 1-sigma (rad), empty before the first reading. docs/global.md,
+/// "Smoothing".
+[[nodiscard]] std::vector<std::optional<std::pair<double, double>>> centred_robust_north(
+    const std::vector<NorthMeasurement>& readings, const std::vector<double>& times,
+    const RobustNorthSettings& settings = {});
+
 }  // namespace walkcompass
