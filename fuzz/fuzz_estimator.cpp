@@ -86,6 +86,7 @@ void settings_from(Bytes& in, wc_settings& c) {
   const std::uint8_t b = in.byte();
   c.placement = a % 5;
   c.method = (a / 5) % 2;
+  c.north_source = (a / 10) % 6;  // every wc_north_source
   if ((a & 0x80) == 0) return;  // defaults, apart from placement and method
   const double history[] = {5.0, 0.05, 0.5, 10.0};
   const double gap[] = {1.0, 1e-3, 0.1, 100.0};

@@ -51,7 +51,7 @@ extern "C" {
 #endif
 
 /** Version of this interface (bumped when a struct layout or a signature changes). */
-#define WC_API_VERSION 1
+#define WC_API_VERSION 2
 
 /** Result of every call that can fail. WC_OK is 0; every error is negative. */
 typedef enum wc_status {
@@ -78,6 +78,16 @@ typedef enum wc_method {
   WC_METHOD_HWA = 0,   /**< rules corrected by the human-walk analysis (default, docs/hwa.md) */
   WC_METHOD_PAPER = 1  /**< the MobiSys 2014 paper's rules as written */
 } wc_method;
+
+/** Where north comes from for heading_deg (docs/global.md compares them on the corpus). */
+typedef enum wc_north_source {
+  WC_NORTH_ROBUST = 0,        /**< robust fit over the last 60 s of compass readings (default) */
+  WC_NORTH_TRACKING = 1,      /**< gyro + compass filter that also learns the gyroscope's drift */
+  WC_NORTH_COMPLEMENTARY = 2, /**< gyro + compass complementary filter, tau 10 s (baseline) */
+  WC_NORTH_FUSION = 3,        /**< Kalman filter with gated, adaptive compass updates */
+  WC_NORTH_IMT = 4,           /**< Iterative Magnetic Triangulation (the paper's, section 4.3) */
+  WC_NORTH_COMPASS = 5        /**< the raw tilt-compensated compass */
+} wc_north_source;
 
 /** The leg a heel strike belongs to. */
 typedef enum wc_leg {
@@ -109,6 +119,15 @@ typedef struct wc_settings {
   double max_turn_rate;       /**< rad/s, faster turning strides give no own estimate (0.785) */
   int32_t warmup_steps;       /**< steps before the first estimate is output (2) */
   double placement_min_confidence; /**< 0..1, below it the placement is unknown (0.5) */
+  int32_t north_source;       /**< wc_north_source (default WC_NORTH_ROBUST) */
+  /** 1: the recording's site is known (the four fields below): headings are from TRUE north, with
+   * the declination, field strength and dip of the World Magnetic Model 2025 there; 0 (default):
+   * headings are from MAGNETIC north. */
+  int32_t has_site;
+  double site_lat_deg;        /**< degrees north, -90..90 (with has_site) */
+  double site_lon_deg;        /**< degrees east, -180..360 (with has_site) */
+  double site_alt_km;         /**< km above the WGS-84 ellipsoid, -1..850 (with has_site) */
+  double site_year;           /**< decimal year of the recording, 2024..2031 (2026.5: early July) */
 } wc_settings;
 
 /** One detected heel strike and the walking direction estimated for it. */
@@ -125,7 +144,8 @@ typedef struct wc_step_event {
   double impact;           /**< m/s^2, height of the heel-strike peak */
   int32_t has_heading;     /**< 1 when heading_deg is set (global direction estimator) */
   int32_t has_compass_heading; /**< 1 when compass_heading_deg is set */
-  double heading_deg;      /**< degrees clockwise from true north; NaN when has_heading is 0 */
+  double heading_deg;      /**< degrees clockwise from north, [0, 360): true north with
+                                settings.has_site, else magnetic; NaN when has_heading is 0 */
   double heading_sigma_deg;   /**< degrees, 1-sigma of heading_deg; NaN when not set */
   double compass_heading_deg; /**< degrees, raw-compass baseline; NaN when not set */
   double local_sigma_deg;  /**< degrees, 1-sigma of local (from the spread of the steps it

@@ -4,6 +4,8 @@
 #include <cmath>
 #include <cstdint>
 
+#include "walkcompass/global/batch.hpp"
+
 namespace walkcompass::capi {
 
 namespace {
@@ -20,6 +22,20 @@ bool to_placement(std::int32_t v, Placement& out) noexcept {
 }
 
 bool finite_positive(double v) { return std::isfinite(v) && v > 0.0; }
+
+bool to_north_source(std::int32_t v, NorthSource& out) noexcept {
+  switch (v) {
+    case WC_NORTH_ROBUST: out = NorthSource::robust; return true;
+    case WC_NORTH_TRACKING: out = NorthSource::tracking; return true;
+    case WC_NORTH_COMPLEMENTARY: out = NorthSource::complementary; return true;
+    case WC_NORTH_FUSION: out = NorthSource::fusion; return true;
+    case WC_NORTH_IMT: out = NorthSource::imt; return true;
+    case WC_NORTH_COMPASS: out = NorthSource::compass; return true;
+    default: return false;
+  }
+}
+
+bool in_range(double v, double lo, double hi) { return v >= lo && v <= hi; }  // false for NaN
 
 }  // namespace
 
@@ -63,6 +79,33 @@ bool to_estimator_settings(const wc_settings& c, EstimatorSettings& s, std::stri
   if (!(c.placement_min_confidence >= 0.0 && c.placement_min_confidence <= 1.0)) {
     why = "settings.placement_min_confidence must be in [0, 1]";
     return false;
+  }
+  if (!to_north_source(c.north_source, s.global.source)) {
+    why = "settings.north_source must be one of wc_north_source (0..5)";
+    return false;
+  }
+  if (c.has_site != 0 && c.has_site != 1) { why = "settings.has_site must be 0 or 1"; return false; }
+  if (c.has_site == 1) {
+    if (!in_range(c.site_lat_deg, -90.0, 90.0)) {
+      why = "settings.site_lat_deg must be in [-90, 90] degrees";
+      return false;
+    }
+    if (!in_range(c.site_lon_deg, -180.0, 360.0)) {
+      why = "settings.site_lon_deg must be in [-180, 360] degrees";
+      return false;
+    }
+    if (!in_range(c.site_alt_km, -1.0, 850.0)) {
+      why = "settings.site_alt_km must be in [-1, 850] km (the World Magnetic Model's range)";
+      return false;
+    }
+    if (!in_range(c.site_year, 2024.0, 2031.0)) {
+      why = "settings.site_year must be a decimal year in [2024, 2031] (WMM2025: 2025-2030)";
+      return false;
+    }
+    TraceMeta site;
+    site.location = GeoLocation{c.site_lat_deg, c.site_lon_deg, c.site_alt_km * 1000.0};
+    site.date_year = c.site_year;
+    s.global = settings_for_site(site, s.global);
   }
   s.history = c.history_s;
   s.gap_reset = c.gap_reset_s;

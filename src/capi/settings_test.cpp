@@ -5,7 +5,11 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <cstdint>
 #include <string>
+#include <utility>
+
+#include "walkcompass/global/batch.hpp"
 
 namespace walkcompass::capi {
 namespace {
@@ -52,6 +56,60 @@ TEST(CapiSettings, DefaultsMapToTheDefaults) {
   EXPECT_EQ(s.history, d.history);
   EXPECT_EQ(s.steps.min_interval, d.steps.min_interval);
   EXPECT_EQ(s.local.warmup_steps, d.local.warmup_steps);
+  EXPECT_EQ(s.global.source, d.global.source);
+  EXPECT_EQ(s.global.have_declination, d.global.have_declination);  // magnetic north
+}
+
+TEST(CapiSettings, NorthSourceAndSite) {
+  wc_settings c;
+  wc_settings_default(&c);
+  EstimatorSettings s;
+  std::string why;
+  const std::pair<std::int32_t, NorthSource> sources[] = {
+      {WC_NORTH_ROBUST, NorthSource::robust},   {WC_NORTH_TRACKING, NorthSource::tracking},
+      {WC_NORTH_COMPLEMENTARY, NorthSource::complementary}, {WC_NORTH_FUSION, NorthSource::fusion},
+      {WC_NORTH_IMT, NorthSource::imt},         {WC_NORTH_COMPASS, NorthSource::compass}};
+  for (const auto& [code, src] : sources) {
+    c.north_source = code;
+    ASSERT_TRUE(to_estimator_settings(c, s, why)) << why;
+    EXPECT_EQ(s.global.source, src) << code;
+  }
+  // The site: the World Magnetic Model's declination, intensity and dip there, as for a trace
+  // whose meta.json gives it (the Inria hall near Grenoble, at a date in WMM2025's span).
+  c.has_site = 1;
+  c.site_lat_deg = 45.218;
+  c.site_lon_deg = 5.807;
+  c.site_alt_km = 0.2;
+  c.site_year = 2026.5;
+  ASSERT_TRUE(to_estimator_settings(c, s, why)) << why;
+  TraceMeta meta;
+  meta.location = GeoLocation{45.218, 5.807, 200.0};
+  meta.date_year = 2026.5;
+  const GlobalDirectionSettings g = settings_for_site(meta, s.global);
+  EXPECT_TRUE(s.global.have_declination);
+  EXPECT_DOUBLE_EQ(s.global.declination_deg, g.declination_deg);
+  EXPECT_GT(s.global.declination_deg, 1.0);  // ~3 deg east there
+  EXPECT_LT(s.global.declination_deg, 5.0);
+  EXPECT_DOUBLE_EQ(s.global.reference_field_ut, g.reference_field_ut);
+  EXPECT_DOUBLE_EQ(s.global.reference_dip_deg, g.reference_dip_deg);
+  // Out of range or not finite: refused, the field named.
+  const auto refused = [&](auto set, const char* field) {
+    wc_settings b = c;
+    set(b);
+    EXPECT_FALSE(to_estimator_settings(b, s, why)) << field;
+    EXPECT_NE(why.find(field), std::string::npos) << why;
+  };
+  refused([](wc_settings& b) { b.north_source = 6; }, "settings.north_source");
+  refused([](wc_settings& b) { b.has_site = 2; }, "settings.has_site");
+  refused([](wc_settings& b) { b.site_lat_deg = 91.0; }, "settings.site_lat_deg");
+  refused([](wc_settings& b) { b.site_lon_deg = std::nan(""); }, "settings.site_lon_deg");
+  refused([](wc_settings& b) { b.site_alt_km = 900.0; }, "settings.site_alt_km");
+  refused([](wc_settings& b) { b.site_year = 2016.4; }, "settings.site_year");
+  // Without has_site the site fields are not read.
+  c.has_site = 0;
+  c.site_lat_deg = std::nan("");
+  ASSERT_TRUE(to_estimator_settings(c, s, why)) << why;
+  EXPECT_FALSE(s.global.have_declination);
 }
 
 TEST(CapiSettings, ABadFieldIsNamed) {

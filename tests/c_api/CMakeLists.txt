@@ -42,6 +42,9 @@ walkcompass_capi_case(sample_pocket_paper ${PROJECT_SOURCE_DIR}/data/sample
   --placement pocket --method paper)
 walkcompass_capi_case(inria_palm ${PROJECT_SOURCE_DIR}/data/fixtures/inria-iphone5-palm
   --placement palm)
+# Another north source and a site (true north from the WMM: declination, field, dip).
+walkcompass_capi_case(inria_palm_tracking_site ${PROJECT_SOURCE_DIR}/data/fixtures/inria-iphone5-palm
+  --placement palm --north tracking --site 45.218,5.807,0.2,2026.5)
 
 add_test(NAME capi.bad_arguments COMMAND walkcompass_c_api_test bad-args)
 set_tests_properties(capi.bad_arguments PROPERTIES LABELS capi

@@ -204,6 +204,26 @@ static int parse_placement(const char* s, int32_t* out) {
   return 1;
 }
 
+static int parse_north(const char* s, int32_t* out) {
+  if (strcmp(s, "robust") == 0) *out = WC_NORTH_ROBUST;
+  else if (strcmp(s, "tracking") == 0) *out = WC_NORTH_TRACKING;
+  else if (strcmp(s, "complementary") == 0) *out = WC_NORTH_COMPLEMENTARY;
+  else if (strcmp(s, "fusion") == 0) *out = WC_NORTH_FUSION;
+  else if (strcmp(s, "imt") == 0) *out = WC_NORTH_IMT;
+  else if (strcmp(s, "compass") == 0) *out = WC_NORTH_COMPASS;
+  else return 0;
+  return 1;
+}
+
+/* "LAT,LON,ALT_KM,YEAR" */
+static int parse_site(const char* s, wc_settings* c) {
+  if (sscanf(s, "%lf,%lf,%lf,%lf", &c->site_lat_deg, &c->site_lon_deg, &c->site_alt_km,
+             &c->site_year) != 4)
+    return 0;
+  c->has_site = 1;
+  return 1;
+}
+
 static int cmd_events(int argc, char** argv) {
   const char* dir;
   const char* out_path;
@@ -217,7 +237,8 @@ static int cmd_events(int argc, char** argv) {
   FILE* out;
   int a;
   if (argc < 4) {
-    fprintf(stderr, "usage: c_api_test events TRACE_DIR OUT_FILE [--placement P] [--method M]\n");
+    fprintf(stderr, "usage: c_api_test events TRACE_DIR OUT_FILE [--placement P] [--method M]"
+                    " [--north SRC] [--site LAT,LON,ALT_KM,YEAR]\n");
     return 2;
   }
   dir = argv[2];
@@ -228,6 +249,10 @@ static int cmd_events(int argc, char** argv) {
       if (!parse_placement(argv[a + 1], &settings.placement)) return 2;
     } else if (strcmp(argv[a], "--method") == 0) {
       settings.method = strcmp(argv[a + 1], "paper") == 0 ? WC_METHOD_PAPER : WC_METHOD_HWA;
+    } else if (strcmp(argv[a], "--north") == 0) {
+      if (!parse_north(argv[a + 1], &settings.north_source)) return 2;
+    } else if (strcmp(argv[a], "--site") == 0) {
+      if (!parse_site(argv[a + 1], &settings)) return 2;
     } else {
       fprintf(stderr, "unknown option %s\n", argv[a]);
       return 2;

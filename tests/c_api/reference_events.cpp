@@ -1,6 +1,7 @@
 // walkcompass — reference events from the C++ API for the C API test (c_api_test.c).
 //
-//   reference_events TRACE_DIR OUT_FILE [--placement NAME] [--method hwa|paper]
+//   reference_events TRACE_DIR OUT_FILE [--placement NAME] [--method hwa|paper] [--north SRC]
+//                    [--site LAT,LON,ALT_KM,YEAR]
 //
 // Reads the trace with walkcompass::io::read_trace, runs walkcompass::run_estimator (the same
 // default settings as wc_settings_default, with the same overrides) and writes one line per event
@@ -11,6 +12,7 @@
 #include <string>
 
 #include "walkcompass/estimator.hpp"
+#include "walkcompass/global/batch.hpp"
 #include "walkcompass/io/trace_io.hpp"
 
 namespace {
@@ -32,7 +34,9 @@ int placement_code(walkcompass::Placement p) {
 
 int main(int argc, char** argv) {
   if (argc < 3) {
-    std::fprintf(stderr, "usage: reference_events TRACE_DIR OUT_FILE [--placement P] [--method M]\n");
+    std::fprintf(stderr,
+                 "usage: reference_events TRACE_DIR OUT_FILE [--placement P] [--method M] [--north SRC]"
+                 " [--site LAT,LON,ALT_KM,YEAR]\n");
     return 2;
   }
   try {
@@ -44,6 +48,23 @@ int main(int argc, char** argv) {
       } else if (opt == "--method") {
         settings.local.method =
             val == "paper" ? walkcompass::LdeMethod::paper : walkcompass::LdeMethod::hwa;
+      } else if (opt == "--north") {
+        const auto src = walkcompass::north_source_from_string(val);
+        if (!src) {
+          std::fprintf(stderr, "unknown north source %s\n", val.c_str());
+          return 2;
+        }
+        settings.global.source = *src;
+      } else if (opt == "--site") {
+        walkcompass::TraceMeta site;
+        double lat = 0.0, lon = 0.0, alt_km = 0.0, year = 0.0;
+        if (std::sscanf(val.c_str(), "%lf,%lf,%lf,%lf", &lat, &lon, &alt_km, &year) != 4) {
+          std::fprintf(stderr, "--site wants LAT,LON,ALT_KM,YEAR\n");
+          return 2;
+        }
+        site.location = walkcompass::GeoLocation{lat, lon, alt_km * 1000.0};
+        site.date_year = year;
+        settings.global = walkcompass::settings_for_site(site, settings.global);
       } else {
         std::fprintf(stderr, "unknown option %s\n", opt.c_str());
         return 2;
