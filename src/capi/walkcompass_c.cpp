@@ -100,7 +100,7 @@ void wc_settings_default(wc_settings* c) {
   c->max_turn_rate = s.local.max_turn_rate;
   c->warmup_steps = s.local.warmup_steps;
   c->placement_min_confidence = s.placement.min_confidence;
-  c->north_source = WC_NORTH_ROBUST;  // s.global.source (CapiSettings.DefaultsAreTheLibrarys)
+  c->north_source = WC_NORTH_ROBUST;  // = s.global.source: CapiSettings.DefaultsMapToTheDefaults
   c->has_site = 0;
   c->site_lat_deg = c->site_lon_deg = c->site_alt_km = 0.0;
   c->site_year = 2026.0;

@@ -147,7 +147,7 @@ TEST(RobustNorth, NonFiniteSamplesMakeNoReading) {
   EXPECT_TRUE(std::isfinite(*rn.azimuth(6.0)));
 }
 
-TEST(RobustNorth, DefaultNorthSourceOfGlobalDirection) {
+TEST(RobustNorth, AsTheNorthSourceOfGlobalDirection) {
   // In GlobalDirection the robust source reports the fit's north and the readings' scatter as
   // its sigma (at least the floor), and until its first reading the tracking loop's north.
   GlobalDirectionSettings st;
