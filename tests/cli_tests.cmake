@@ -72,6 +72,10 @@ set_tests_properties(cli.run_magnetic_north_notice PROPERTIES LABELS cli FIXTURE
   PASS_REGULAR_EXPRESSION "relative to MAGNETIC north")
 add_test(NAME cli.run_bad_date COMMAND ${WC} run ${SAMPLE} --date yesterday)
 set_tests_properties(cli.run_bad_date PROPERTIES LABELS cli WILL_FAIL TRUE)
+# The palm's turn lead is in seconds, 0..2: a value beyond is refused with the range.
+add_test(NAME cli.run_palm_turn_lead_range COMMAND ${WC} run ${SAMPLE} --palm-turn-lead 5)
+set_tests_properties(cli.run_palm_turn_lead_range PROPERTIES LABELS cli
+  PASS_REGULAR_EXPRESSION "--palm-turn-lead: Value 5 not in range 0[.0]* to 2")
 
 # walkcompass batch: one good trace, one with a malformed row and one without its header; the
 # good one's output is written (the same as `run`'s), the malformed row is counted (and fails the

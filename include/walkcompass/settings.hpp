@@ -66,13 +66,19 @@ struct PlacementRule {
   /// Not for a phone on one limb (pocket, swing), whose two steps differ by nature. 90 = the
   /// two in opposite half-planes; >= 180 = no test. docs/accuracy.md, "Steps that disagree".
   double max_step_disagreement_deg = 180.0;
+  /// The 1-sigma's factor on the spread of the filtered steps for this placement (see
+  /// LocalDirectionSettings::sigma_per_spread); 0 = that general one.
+  double sigma_per_spread = 0.0;
 };
 
 /// Local walking direction (paper section 4.2).
 struct LocalDirectionSettings {
   LdeMethod method = LdeMethod::hwa;
   // HWA: per-step median error on Guillaume's traces (Thibaud in brackets), docs/hwa.md.
-  PlacementRule palm{StepRule::vertical_covariance, 0.15, 21, true, true};  ///< 21 deg (23)
+  /// 21 deg (23). Its sigma factor 0.73: with the screen-axis prior and the turn lead the palm's
+  /// output errs far less than its 21 steps scatter (Guillaume's palm: 68% within sigma at 0.73;
+  /// Thibaud's 70%; docs/global.md, "Honest sigma")
+  PlacementRule palm{StepRule::vertical_covariance, 0.15, 21, true, true, 180.0, 0.73};
   PlacementRule pocket{StepRule::best_of_pocket_templates, 0.0};
   PlacementRule swing{StepRule::axis_sign, -0.1};           ///< 12 deg (12)
   PlacementRule ear{StepRule::template_match, 0.0, 5, false, false, 90.0};  ///< 21 deg (13)
@@ -109,9 +115,18 @@ struct LocalDirectionSettings {
   /// prior"). Inria palm 12.7 -> 11.8 deg, straight rows 9.2 -> 7.2 deg.
   double palm_axis_prior = 1.0;
   double palm_axis_gate_deg = 40.0;  ///< deg, beyond this from every screen axis: no pull
-  /// rad/s: the pull fades linearly to 0 at this turn rate of the stride about the vertical (in
-  /// a turn the phone's axis leads the walk); 0 = no fading
-  double palm_axis_turn_rate = 0.5;
+  /// rad/s: the pull fades linearly to 0 at this turn rate of the stride about the vertical;
+  /// 0 = no fading. Off since palm_turn_lead models why the axis and the walk part in a turn
+  /// (with the lead, fading at 0.5 rad/s: Inria palm 8.8 / 6.7 deg on Guillaume / Thibaud, without
+  /// 8.6 / 6.7; straight rows 7.1 / 7.2 against 6.6 / 7.1)
+  double palm_axis_turn_rate = 0.0;
+  /// s: in the palm the output is the phone's own direction of travel, which in a turn leads
+  /// the filtered estimate by atan(palm_turn_lead x yaw rate) toward the turn (the phone is held
+  /// r ahead of the body's vertical axis: lever arm r / walking speed). Fitted on Guillaume's
+  /// Inria palm walks (0.4 / 0.5 / 0.6 / 0.7 s: median 9.0 / 8.8 / 8.8 / 8.9 deg, 0: 10.8),
+  /// checked on Thibaud's (6.9 / 6.7 / 7.2 / 8.0, 0: 12.4); docs/accuracy.md, "Turn lead in the
+  /// palm". 0 = the estimate as filtered (the body's direction in a turn, not the phone's)
+  double palm_turn_lead = 0.5;
   /// deg: the pull applies only while the median signed angle of the last palm_axis_hold_steps
   /// palm estimates (before the pull) from their nearest screen axis is within this, so a phone
   /// held further off square keeps its own estimate; >= palm_axis_gate_deg: no such test

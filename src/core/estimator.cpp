@@ -126,6 +126,7 @@ struct Estimator::Impl {
   std::vector<LevelledSample> relevel_scratch;
   AccelLevelling stride_levelling;  // the current step's re-levelling (relevel())
   double last_turn_rate = 0.0;       // rad/s, of the last complete stride about the vertical
+  double last_yaw_rate = 0.0;        // rad/s, the same signed (counter-clockwise seen from above)
   std::vector<double> spread_scratch;
   RingBuffer<PendingStep> pending;  // heel strikes waiting for the samples that follow them
   RingBuffer<DoneStep> done;        // the last kMaxHistorySteps steps' raw directions
@@ -171,6 +172,7 @@ struct Estimator::Impl {
     done.clear();
     axis_offsets.clear();
     last_turn_rate = 0.0;
+    last_yaw_rate = 0.0;
     last_dropped_t = -1e300;
     previous_world.reset();
     strikes = 0;
@@ -332,7 +334,8 @@ struct Estimator::Impl {
       const Quat q1 = levelled_orientation(nearest(window, e.t + period));
       const Quat rel = q1 * q0.conjugate();  // levelled frame
       const double yaw = 2.0 * std::atan2(rel.z(), rel.w());
-      const double rate = std::abs(std::remainder(yaw, 2.0 * 3.14159265358979)) / (2.0 * period);
+      last_yaw_rate = std::remainder(yaw, 2.0 * 3.14159265358979) / (2.0 * period);
+      const double rate = std::abs(last_yaw_rate);
       last_turn_rate = rate;
       if (rate > settings.local.max_turn_rate) {
         usable = false;
@@ -426,9 +429,14 @@ struct Estimator::Impl {
         ++voters;
       }
       if (vote < 0) axis = -axis;
-      if (e.placement == Placement::palm) axis = apply_axis_prior(axis, e.gravity_dir);
+      // The palm's screen-axis prior and turn lead are ours, not the paper's: its rules as
+      // written (LdeMethod::paper) go without them.
+      if (e.placement == Placement::palm && settings.local.method != LdeMethod::paper) {
+        axis = apply_axis_prior(axis, e.gravity_dir);
+        axis = apply_turn_lead(axis, e.gravity_dir);
+      }
       e.local = axis;
-      e.local_sigma_deg = local_sigma(axis);
+      e.local_sigma_deg = local_sigma(axis, rule);
     } else {
       e.flags |= kStepWarmingUp;
     }
@@ -484,14 +492,15 @@ struct Estimator::Impl {
   // 1-sigma of the local direction: the median angle of the filtered steps from the result,
   // scaled so that on the fit user's traces ~68% of the errors fall within it (docs/global.md,
   // "Honest sigma"): the filter's output errs mostly by what its steps disagree on.
-  double local_sigma(const Vec3& axis) {
+  double local_sigma(const Vec3& axis, const PlacementRule& rule) {
     spread_scratch.clear();
     for (const auto& v : same)
       spread_scratch.push_back(std::acos(std::clamp(std::abs(v.dot(axis)), 0.0, 1.0)) / kPi * 180.0);
     if (spread_scratch.empty()) return settings.local.sigma_floor_deg;
     auto mid = spread_scratch.begin() + static_cast<std::ptrdiff_t>(spread_scratch.size() / 2);
     std::nth_element(spread_scratch.begin(), mid, spread_scratch.end());
-    return std::max(settings.local.sigma_floor_deg, settings.local.sigma_per_spread * *mid);
+    const double k = rule.sigma_per_spread > 0.0 ? rule.sigma_per_spread : settings.local.sigma_per_spread;
+    return std::max(settings.local.sigma_floor_deg, k * *mid);
   }
 
   // Palm prior: a phone held in the palm is looked at, so it is mostly held square to the walk,
@@ -537,6 +546,19 @@ struct Estimator::Impl {
     if (w <= 0.0) return axis;
     const Vec3 m = (1.0 - w) * axis + w * best;
     return m.norm() > 1e-9 ? Vec3(m.normalized()) : axis;
+  }
+
+  // Turn lead in the palm: the phone is held ahead of the body's vertical axis (by r), so while
+  // the walker turns at w it also moves sideways, at w r against the walking speed v: its own
+  // direction of travel is the filtered (stride-long, turn-blind) estimate turned toward the
+  // turn by atan(w r / v). r / v = palm_turn_lead (s); w = the stride's yaw rate, centred on
+  // the step (the stride [t - period, t + period] is in before the step is emitted). On Inria
+  // the phone's travel direction against its y axis grows by 26-64 deg per rad/s of turn on
+  // every palm walk (docs/accuracy.md, "Turn lead in the palm").
+  Vec3 apply_turn_lead(const Vec3& axis, const Vec3& gravity_dir) const {
+    const double k = settings.local.palm_turn_lead;
+    if (k == 0.0) return axis;
+    return Eigen::AngleAxisd(std::atan(k * last_yaw_rate), gravity_dir) * axis;
   }
 
   void attach_heading(StepEvent& e, const Quat& q_at_t) {

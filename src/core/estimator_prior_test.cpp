@@ -102,6 +102,40 @@ TEST(PalmAxisPrior, LeavesAPhoneHeldFarOffSquareAlone) {
   EXPECT_LT(prior.error_deg, 10.0);
 }
 
+TEST(PalmTurnLead, TurnsTheEstimateTowardTheTurnByAtanOfLeadTimesRate) {
+  // Walking a slow clockwise circle (720 deg in 60 s: 0.209 rad/s), the output with the lead is
+  // the output without it turned clockwise (toward the turn) by atan(0.5 s x 0.209 rad/s) = 6.0
+  // deg; on the straight stretch before the turn the two agree.
+  sim::SimSettings sim_settings;
+  sim_settings.seed = 4;
+  sim_settings.placement = Placement::palm;
+  sim_settings.phone_pitch_deg = 30.0;
+  sim_settings.path = sim::parse_path("stand:1,walk:20,turn:720:60", 0.0);
+  const Trace trace = sim::simulate(sim_settings);
+  EstimatorSettings lead = palm_settings(0.0), none = palm_settings(0.0);
+  lead.local.palm_turn_lead = 0.5;
+  none.local.palm_turn_lead = 0.0;
+  const auto with = run_estimator(trace, lead);
+  const auto without = run_estimator(trace, none);
+  ASSERT_EQ(with.size(), without.size());
+  std::vector<double> straight, turning;
+  for (std::size_t i = 0; i < with.size(); ++i) {
+    if (!with[i].local || !without[i].local) continue;
+    // Clockwise seen from above = counter-clockwise about gravity_dir (which points up).
+    const Vec3& up = with[i].gravity_dir;
+    const double cw = -std::atan2(without[i].local->cross(*with[i].local).dot(up),
+                                  without[i].local->dot(*with[i].local)) *
+                      180.0 / 3.14159265358979;
+    if (with[i].t > 5.0 && with[i].t < 20.0) straight.push_back(cw);
+    if (with[i].t > 25.0 && with[i].t < 80.0) turning.push_back(cw);
+  }
+  ASSERT_GT(straight.size(), 10u);
+  ASSERT_GT(turning.size(), 50u);
+  EXPECT_NEAR(eval::median(straight), 0.0, 0.5);
+  EXPECT_NEAR(eval::median(turning), std::atan(0.5 * 720.0 / 60.0 * 3.14159265358979 / 180.0) *
+                                         180.0 / 3.14159265358979, 1.0);
+}
+
 // Largest horizontal mean acceleration (m/s^2) over the stride of any step window the local rule
 // saw: zero when the window is level.
 double worst_stride_mean(const Trace& trace, const EstimatorSettings& s) {

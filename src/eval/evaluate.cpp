@@ -544,7 +544,8 @@ TraceResult evaluate_trace(const Trace& trace, const std::vector<StepEvent>& eve
             *e.heading_deg - clockwise_deg(*e.north_device, *e.local, e.gravity_dir);
         const double truth_heading = clockwise_deg(*e.north_device, *ta->local, e.gravity_dir) + decl;
         if (!std::isnan(truth_heading)) {
-          h.north_only_error_deg = std::abs(wrap_deg(truth_heading - ta->walk_heading_deg));
+          h.north_only_signed_deg = wrap_deg(truth_heading - ta->walk_heading_deg);
+          h.north_only_error_deg = std::abs(*h.north_only_signed_deg);
           if (e.compass_heading_deg) {
             h.compass_north_only_error_deg = std::abs(
                 wrap_deg(truth_heading + *e.compass_heading_deg - *e.heading_deg - ta->walk_heading_deg));
@@ -923,6 +924,23 @@ void write_json(std::ostream& out, const EvalReport& report, bool with_events) {
         ev.push_back(std::move(je));
       }
       jt["scored_events"] = std::move(ev);
+      nlohmann::json hev = nlohmann::json::array();
+      const auto opt = [](const std::optional<double>& v) {
+        return v ? jnum(*v) : nlohmann::json(nullptr);
+      };
+      for (const auto& e : t.heading_scored) {
+        hev.push_back({{"t", e.t},
+                       {"error_deg", jnum(e.error_deg)},
+                       {"sigma_deg", opt(e.sigma_deg)},
+                       {"compass_error_deg", opt(e.compass_error_deg)},
+                       {"complementary_error_deg", opt(e.baseline_error_deg)},
+                       {"north_only_error_deg", opt(e.north_only_error_deg)},
+                       {"north_only_signed_deg", opt(e.north_only_signed_deg)},
+                       {"compass_north_only_error_deg", opt(e.compass_north_only_error_deg)},
+                       {"complementary_north_only_error_deg", opt(e.baseline_north_only_error_deg)},
+                       {"magnetic_fix", e.magnetic_fix}});
+      }
+      jt["heading_events"] = std::move(hev);
     }
     traces.push_back(std::move(jt));
   }

@@ -8,6 +8,8 @@
 #include <numbers>
 #include <sstream>
 
+#include <nlohmann/json.hpp>
+
 namespace walkcompass::eval {
 namespace {
 
@@ -341,6 +343,41 @@ TEST(Aggregate, PoolsPerDatasetAndPlacementAndCountsConfusion) {
   std::ostringstream js;
   write_json(js, rep);
   EXPECT_NE(js.str().find("\"flip_share\": 0.5"), std::string::npos);
+}
+
+TEST(EvaluateTrace, NorthOnlyErrorIsSignedAndEveryHeadingEventIsInTheJson) {
+  // Walking along device y, true heading 0; the estimate's north is turned 10 deg
+  // counter-clockwise (seen from above) from the true one, so every heading is 10 deg too far
+  // clockwise: north only +10 (signed), whatever the local estimate (here 4 deg off).
+  const Trace tr = straight_trace(10.0, Vec3::UnitY());
+  const double d = 10.0 * kPi / 180.0, l = 4.0 * kPi / 180.0;
+  auto ev = events_every_half_second(1.05, 9.55, Vec3(std::sin(l), std::cos(l), 0.0));
+  for (auto& e : ev) {
+    e.north_device = Vec3(-std::sin(d), std::cos(d), 0.0);
+    e.heading_deg = 14.0;  // 10 (north) + 4 (local)
+    e.compass_heading_deg = 14.0;
+  }
+  const auto r = evaluate_trace(tr, ev, EvalSettings{});
+  ASSERT_EQ(r.heading_scored.size(), ev.size());
+  for (const auto& h : r.heading_scored) {
+    EXPECT_NEAR(h.error_deg, 14.0, 1e-9);
+    ASSERT_TRUE(h.north_only_signed_deg);
+    EXPECT_NEAR(*h.north_only_signed_deg, 10.0, 1e-9);
+    EXPECT_NEAR(*h.north_only_error_deg, 10.0, 1e-9);
+  }
+  EvalReport rep;
+  rep.traces = {r};
+  std::ostringstream js;
+  write_json(js, rep);
+  const auto j = nlohmann::json::parse(js.str());
+  const auto& hev = j.at("traces").at(0).at("heading_events");
+  ASSERT_EQ(hev.size(), ev.size());
+  EXPECT_NEAR(hev.at(0).at("north_only_signed_deg").get<double>(), 10.0, 1e-9);
+  EXPECT_NEAR(hev.at(0).at("t").get<double>(), 1.05, 1e-12);
+  // Without events, none.
+  std::ostringstream lean;
+  write_json(lean, rep, false);
+  EXPECT_FALSE(nlohmann::json::parse(lean.str()).at("traces").at(0).contains("heading_events"));
 }
 
 TEST(Aggregate, HeadingOnlyTruthGivesCoverageButNoErrors) {

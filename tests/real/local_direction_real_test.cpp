@@ -83,6 +83,9 @@ TEST(InriaLocalDirection, IosTracesCopeWithGyroscopeBias) {
   const auto& run = run_dataset("inria-attitude", true, "ios");
   EXPECT_LE(stats(run, "swing").median, 25.0);
   EXPECT_LE(stats(run, "ear").median, 20.0);
+  // The palm's too since the turn lead (12.5 before it, 8.4 when written).
+  EXPECT_LE(stats(run, "palm").median, 12.0);
+  EXPECT_LE(stats(run, "pocket").median, 15.0);
 }
 
 TEST(OxfordSteps, HeelStrikeF1) {
@@ -142,12 +145,17 @@ TEST(InriaLocalDirection, AutoPlacementKeepsTheTargets) {
 
 TEST(InriaLocalDirection, PalmMedianAndStraightRows) {
   WALKCOMPASS_REQUIRE_CORPUS("inria-attitude");
-  // Met since the evidence-gated screen-axis prior (11.8 and 7.2 when written; 12.6 and 9.2
-  // without it, docs/accuracy.md "Palm screen-axis prior").
-  const auto& s = stats(run_dataset("inria-attitude", true), "palm");
+  // Met since the evidence-gated screen-axis prior (11.8 and 7.2 then; 12.6 and 9.2 without
+  // it, docs/accuracy.md "Palm screen-axis prior"); 7.6 and 7.0 since the turn lead.
+  const auto& run = run_dataset("inria-attitude", true);
+  const auto& s = stats(run, "palm");
   EXPECT_LE(s.median, 12.0);
   EXPECT_LE(s.median_straight, 8.0);
   EXPECT_LE(s.flip_share, 0.05);
+  // Lower than both baselines ("the phone points where the user walks" tied it at 11.8 before
+  // the turn lead, docs/accuracy.md "Turn lead in the palm").
+  EXPECT_LT(s.median, stats(run, "palm", eval::kMethodDeviceY).median - 2.0);
+  EXPECT_LT(s.median, stats(run, "palm", eval::kMethodPca).median);
 }
 
 }  // namespace

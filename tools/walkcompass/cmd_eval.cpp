@@ -288,7 +288,9 @@ void register_eval(CLI::App& app) {
       ->required()
       ->check(CLI::ExistingPath);
   sub->add_option("--json", opts->json, "also write every number (per group, per trace, per "
-                                        "scored event) to this JSON file");
+                                        "scored event: local errors in scored_events, heading "
+                                        "errors in heading_events, with north only signed) to "
+                                        "this JSON file");
   add_estimator_options(*sub, opts->est);
   sub->add_flag("--placement-from-meta", opts->placement_from_meta,
                 "same as --placement meta: use meta.json's placement instead of the classifier (where it is palm, pocket, "

@@ -23,10 +23,16 @@ void add_estimator_options(CLI::App& cmd, EstimatorOptions& o) {
   cmd.add_option("--palm-axis-prior", o.palm_axis_prior,
                  "0..1: in the palm, pull the walking direction toward the phone's nearest\n"
                  "screen axis (within 40 deg) while the walk's own estimates say the phone is\n"
-                 "held square (their median within 10 deg of that axis over the last 40 steps),\n"
-                 "less in turns (none at 0.5 rad/s); a phone held further off square keeps its\n"
-                 "estimate. 0 = no prior at all")
+                 "held square (their median within 10 deg of that axis over the last 40 steps);\n"
+                 "a phone held further off square keeps its estimate. 0 = no prior at all")
       ->check(CLI::Range(0.0, 1.0))
+      ->capture_default_str();
+  cmd.add_option("--palm-turn-lead", o.palm_turn_lead,
+                 "s: in the palm, turn the walking direction toward a turn by\n"
+                 "atan(lead x turn rate): held ahead of the body, the phone moves sideways in a\n"
+                 "turn, so its own direction of travel leads the body's (0.5 s: the motion-capture\n"
+                 "fit, docs/accuracy.md). 0 = the body's direction (e.g. for truth from a path)")
+      ->check(CLI::Range(0.0, 2.0))
       ->capture_default_str();
   cmd.add_option("--anchor", o.anchor,
                  "heel-strike anchor signal: auto (by placement), gravity (acceleration along\n"
@@ -123,6 +129,7 @@ EstimatorSettings make_settings(const EstimatorOptions& o, const TraceMeta& meta
   else if (o.placement != "auto")
     s.placement.forced = placement_from_string(o.placement);
   s.local.palm_axis_prior = o.palm_axis_prior;
+  s.local.palm_turn_lead = o.palm_turn_lead;
   if (o.anchor != "auto") {
     s.steps.force_anchor = true;
     s.steps.sum_of_axes = o.anchor == "sum";

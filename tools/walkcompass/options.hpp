@@ -17,6 +17,7 @@ struct EstimatorOptions {
   std::string placement = "auto";
   std::string anchor = "auto";
   double palm_axis_prior = LocalDirectionSettings{}.palm_axis_prior;
+  double palm_turn_lead = LocalDirectionSettings{}.palm_turn_lead;  // s
   std::string north = "robust";
   /// Offline: north smoothed forward and backward over the whole recording (reads it whole).
   bool smooth = false;

@@ -107,6 +107,10 @@ struct HeadingScored {
   /// truth local = clockwise angle from north_device to it about gravity_dir + declination (the
   /// declination the event used: heading_deg - angle(north_device, local)). Needs local truth.
   std::optional<double> north_only_error_deg;
+  /// The same, signed: truth-local heading given the event's north minus truth's walking
+  /// heading, degrees in (-180, 180] (positive = the estimated north is rotated
+  /// counter-clockwise from the true one, seen from above).
+  std::optional<double> north_only_signed_deg;
   std::optional<double> compass_north_only_error_deg;  ///< the same with the compass's north
   std::optional<double> sigma_deg;              ///< heading_sigma_deg
   bool magnetic_fix = false;  ///< magnetic_fix_age_s <= heading_fix_max_age
