@@ -112,6 +112,10 @@ PlacementDecision PlacementClassifier::decide(const PlacementFeatures& f,
   double best = 1e300, second = 1e300;
   Placement placement = Placement::unknown;
   for (const auto& c : kCentroids) {
+    // A phone swinging in a hanging hand hangs top edge down or level; one with its top edge
+    // well up is at the ear, in a pocket or held up (the features above take |up_y|, which
+    // cannot tell; docs/accuracy.md, "Placement classifier").
+    if (c.placement == Placement::swing && up.y() > s.swing_max_up_y) continue;
     double d2 = 0.0;
     for (int i = 0; i < 4; ++i) {
       if (i == 2 && !have_gyro) continue;
@@ -129,7 +133,6 @@ PlacementDecision PlacementClassifier::decide(const PlacementFeatures& f,
   }
   // Confidence from the margin to the runner-up (in spreads): 0.5 spreads -> 0.5.
   const double confidence = 1.0 - std::exp(-(second - best) * std::log(2.0) / 0.5);
-  (void)s;
   return {placement, confidence};
 }
 

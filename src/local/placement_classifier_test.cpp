@@ -9,8 +9,8 @@
 namespace walkcompass {
 namespace {
 
-// Feature vector with |up_z| = z, |up_y| = y (the rest on x), ln(gyro RMS) = lg and
-// ln(accel RMS / peak) = lr.
+// Feature vector with up_z = z, up_y = y (the rest on x), ln(gyro RMS) = lg and
+// ln(accel RMS / peak) = lr. The centroids are of |up_z| and |up_y|.
 PlacementFeatures features(double z, double y, double lg, double lr) {
   PlacementFeatures f;
   f.up = Vec3(std::sqrt(1.0 - z * z - y * y), y, z);
@@ -24,12 +24,14 @@ PlacementFeatures features(double z, double y, double lg, double lr) {
 // The centroids as documented in placement_classifier.cpp.
 PlacementFeatures palm() { return features(0.995, 0.055, -0.686, -0.570); }
 PlacementFeatures pocket() { return features(0.270, 0.927, 0.227, -0.336); }
-PlacementFeatures swing() { return features(0.183, 0.639, 0.525, -0.713); }
+// Top edge down, as a phone swinging in a hanging hand (swing_max_up_y).
+PlacementFeatures swing() { return features(0.183, -0.639, 0.525, -0.713); }
 PlacementFeatures ear() { return features(0.348, 0.750, -0.417, -0.679); }
 
+// Halfway in feature space, the phone top edge down (where every class may be).
 PlacementFeatures midpoint(double z0, double y0, double g0, double r0, double z1, double y1,
                            double g1, double r1) {
-  return features(0.5 * (z0 + z1), 0.5 * (y0 + y1), 0.5 * (g0 + g1), 0.5 * (r0 + r1));
+  return features(0.5 * (z0 + z1), -0.5 * (y0 + y1), 0.5 * (g0 + g1), 0.5 * (r0 + r1));
 }
 
 TEST(PlacementClassifier, EachCentroidIsItsOwnClassWithHighConfidence) {
@@ -93,11 +95,26 @@ TEST(PlacementClassifier, HalfwayBetweenTwoCentroidsHasNoConfidence) {
   EXPECT_TRUE(d.placement == Placement::pocket || d.placement == Placement::swing);
   EXPECT_LT(d.confidence, 0.01);
   // A quarter of the way from swing towards pocket: swing, with some confidence.
-  const auto q = features(0.75 * 0.183 + 0.25 * 0.270, 0.75 * 0.639 + 0.25 * 0.927,
+  const auto q = features(0.75 * 0.183 + 0.25 * 0.270, -(0.75 * 0.639 + 0.25 * 0.927),
                           0.75 * 0.525 + 0.25 * 0.227, 0.75 * -0.713 + 0.25 * -0.336);
   const auto dq = PlacementClassifier::decide(q, PlacementSettings{});
   EXPECT_EQ(dq.placement, Placement::swing);
   EXPECT_GT(dq.confidence, 0.5);
+}
+
+TEST(PlacementClassifier, APhoneWithItsTopEdgeUpIsNotSwinging) {
+  // The swing centroid's features with the top edge 40 deg above level instead of below: the
+  // swing class is out (a phone swinging in a hanging hand hangs top edge down or level), and
+  // the runner-up takes it; with the rule off it is swing again.
+  PlacementFeatures up = swing();
+  up.up.y() = -up.up.y();
+  const auto d = PlacementClassifier::decide(up, PlacementSettings{});
+  EXPECT_NE(d.placement, Placement::swing);
+  PlacementSettings off;
+  off.swing_max_up_y = 2.0;
+  EXPECT_EQ(PlacementClassifier::decide(up, off).placement, Placement::swing);
+  // Level or top edge down: swing.
+  EXPECT_EQ(PlacementClassifier::decide(swing(), PlacementSettings{}).placement, Placement::swing);
 }
 
 TEST(PlacementClassifier, WithoutGyroscopeTheRotationFeatureIsIgnored) {

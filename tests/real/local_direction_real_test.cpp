@@ -127,6 +127,14 @@ TEST(InriaLocalDirection, PlacementClassifierAgreesWithMeta) {
     const double agree = static_cast<double>(m.per_event[r][static_cast<int>(it->second.first)]) /
                          static_cast<double>(total);
     EXPECT_GE(agree, it->second.second) << m.labels[r];
+    if (m.labels[r] == "ear") {
+      // Since swing needs the top edge down or level (PlacementSettings::swing_max_up_y): 112
+      // of the ear's 1761 steps were called swing before, none after.
+      const double as_swing =
+          static_cast<double>(m.per_event[r][static_cast<int>(Placement::swing)]) /
+          static_cast<double>(total);
+      EXPECT_LE(as_swing, 0.02);
+    }
   }
 }
 

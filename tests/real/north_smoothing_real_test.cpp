@@ -86,6 +86,17 @@ TEST(InriaNorthSmoothing, SmoothedNorthBeatsTheCausalOneAndReachesTheNoDistTarge
 //   complementary on every row but the disturbed palm (measured 6.4 against 5.3 deg), better
 //   than the tracking loop on the disturbed pocket, ear and swing (75th percentile) and on the
 //   sum of the 8 medians; the no-disturbance target in the palm and the pocket.
+// The whole heading's errors (the project's own local direction with the event's north).
+eval::HeadingStats whole_heading(const std::vector<eval::TraceResult>& traces, Placement p, bool dist) {
+  std::vector<double> e;
+  for (const auto& t : traces) {
+    if (t.magnetic_disturbance != dist || t.meta_placement != p) continue;
+    for (const auto& h : t.heading_scored) e.push_back(h.error_deg);
+  }
+  EXPECT_GT(e.size(), 300u);
+  return eval::heading_stats(e);
+}
+
 TEST(InriaNorthSources, TrackingAndRobustAgainstTheComplementaryAndTheTargets) {
   WALKCOMPASS_REQUIRE_CORPUS("inria-attitude");
   const NorthSource sources[] = {NorthSource::complementary, NorthSource::tracking, NorthSource::robust};
@@ -126,6 +137,10 @@ TEST(InriaNorthSources, TrackingAndRobustAgainstTheComplementaryAndTheTargets) {
     }
   }
   EXPECT_LT(sum_robust, sum_tracking);
+  // The palm's whole heading with its own local direction: 13.3 / 17.3 deg (nodist / dist)
+  // before the turn lead, 7.4 / 14.1 when written (docs/accuracy.md, "Turn lead in the palm").
+  EXPECT_LE(whole_heading(by[NorthSource::robust], Placement::palm, false).median, 9.0);
+  EXPECT_LE(whole_heading(by[NorthSource::robust], Placement::palm, true).median, 15.5);
   for (NorthSource src : {NorthSource::tracking, NorthSource::robust}) {
     EXPECT_LE(north_only(by[src], Placement::palm, false).median, 3.0) << to_string(src);
     EXPECT_LE(north_only(by[src], Placement::pocket, false).median, 3.0) << to_string(src);
