@@ -254,5 +254,5 @@ add_test(NAME cli.convert_eval_same_ms_ilc COMMAND sh ${EVAL_RVN} ${WC}
   ${SHARED}/formats/ms-ilc/5dda333c9191710006b5732a.txt ${CMAKE_CURRENT_BINARY_DIR}/rvn_ms_ilc
   ${SHARED}/real/ms-ilc/site1_B1_5dda333c9191710006b5732a/meta.json)
 set_tests_properties(cli.convert_eval_same_ms_ilc PROPERTIES LABELS "cli;real" SKIP_RETURN_CODE 77
-  PASS_REGULAR_EXPRESSION "same table.*\\| ms-ilc +\\| palm +\\| dist +\\| robust +\\| +1 \\| +17 \\|")
+  PASS_REGULAR_EXPRESSION "same table.*\\| ms-ilc +\\| palm +\\| dist +\\| complementary(\\+robust)? +\\| +1 \\| +17 \\|")
 

@@ -81,7 +81,7 @@ typedef enum wc_method {
 
 /** Where north comes from for heading_deg (docs/global.md compares them on the corpus). */
 typedef enum wc_north_source {
-  WC_NORTH_ROBUST = 0,        /**< robust fit over the last 60 s of compass readings (default) */
+  WC_NORTH_ROBUST = 0,        /**< robust fit over the last 60 s of compass readings; steps in the palm take the complementary filter's north (default) */
   WC_NORTH_TRACKING = 1,      /**< gyro + compass filter that also learns the gyroscope's drift */
   WC_NORTH_COMPLEMENTARY = 2, /**< gyro + compass complementary filter, tau 10 s (baseline) */
   WC_NORTH_FUSION = 3,        /**< Kalman filter with gated, adaptive compass updates */

@@ -567,7 +567,7 @@ struct Estimator::Impl {
     if (walk.norm() < 1e-9) return;
     walk.normalize();
     global.update_step(e.t, walk, q_at_t);
-    auto h = global.heading(e.t, walk, q_at_t, e.local_sigma_deg);
+    auto h = global.heading(e.t, walk, q_at_t, e.local_sigma_deg, e.placement);
     if (!h) return;
     if (!have_gyro) without_gyroscope(*h, walk, q_at_t, e.local_sigma_deg);
     apply_heading(e, *h);

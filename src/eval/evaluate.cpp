@@ -17,6 +17,22 @@
 namespace walkcompass::eval {
 namespace {
 
+// Adds `name` to a '+'-joined, sorted list of source names unless it is already there.
+void add_source(std::string& list, std::string_view name) {
+  if (name.empty()) return;
+  std::vector<std::string> names;
+  for (std::size_t a = 0; a < list.size();) {
+    const std::size_t b = std::min(list.find('+', a), list.size());
+    names.emplace_back(list.substr(a, b - a));
+    a = b + 1;
+  }
+  if (std::find(names.begin(), names.end(), name) != names.end()) return;
+  names.emplace_back(name);
+  std::sort(names.begin(), names.end());
+  list.clear();
+  for (const auto& n : names) list += (list.empty() ? "" : "+") + n;
+}
+
 constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
 constexpr std::array<Placement, 5> kPlacements = {Placement::unknown, Placement::palm,
                                                   Placement::pocket, Placement::swing,
@@ -232,7 +248,11 @@ std::vector<HeadingGroup> aggregate_heading(const std::vector<TraceResult>& trac
     p.g.dataset = t.dataset;
     p.g.placement_label = t.placement_label;
     p.g.disturbance = dist;
-    if (p.g.north_source.empty()) p.g.north_source = t.north_source;
+    for (std::size_t a = 0; a < t.north_source.size();) {
+      const std::size_t b = std::min(t.north_source.find('+', a), t.north_source.size());
+      add_source(p.g.north_source, std::string_view(t.north_source).substr(a, b - a));
+      a = b + 1;
+    }
     ++p.g.traces;
     for (const auto& s : t.heading_scored) {
       p.h.push_back(s.error_deg);
@@ -530,7 +550,9 @@ TraceResult evaluate_trace(const Trace& trace, const std::vector<StepEvent>& eve
   if (trace.has_truth) {
     for (const auto& e : events) {
       if (!e.heading_deg) continue;
-      if (r.north_source.empty() && !e.north_source.empty()) r.north_source = std::string(e.north_source);
+      // Every source the trace's events used, sorted, joined by '+' (the palm's
+      // steps may take another north than the rest: GlobalDirectionSettings::palm_complementary).
+      if (!e.north_source.empty()) add_source(r.north_source, e.north_source);
       const auto ta = truth_at(trace.truth, e.t, settings.truth_max_gap);
       if (!ta || !ta->valid) continue;
       HeadingScored h;

@@ -356,8 +356,11 @@ TEST(EvaluateTrace, NorthOnlyErrorIsSignedAndEveryHeadingEventIsInTheJson) {
     e.north_device = Vec3(-std::sin(d), std::cos(d), 0.0);
     e.heading_deg = 14.0;  // 10 (north) + 4 (local)
     e.compass_heading_deg = 14.0;
+    e.north_source = "robust";
   }
+  ev[1].north_source = "complementary";  // a palm step's north (palm_complementary)
   const auto r = evaluate_trace(tr, ev, EvalSettings{});
+  EXPECT_EQ(r.north_source, "complementary+robust");  // every source used, sorted
   ASSERT_EQ(r.heading_scored.size(), ev.size());
   for (const auto& h : r.heading_scored) {
     EXPECT_NEAR(h.error_deg, 14.0, 1e-9);

@@ -68,7 +68,7 @@ std::vector<std::optional<GlobalHeading>> forward_run(const Trace& trace,
         if (w.norm() > 1e-9) {
           w.normalize();
           gd.update_step(e.t, w, q);
-          out[order[k]] = gd.heading(e.t, w, q, e.local_sigma_deg);
+          out[order[k]] = gd.heading(e.t, w, q, e.local_sigma_deg, e.placement);
           if (frames && out[order[k]]) frames->push_back(EventFrame{order[k], w, q});
         }
       }
@@ -123,6 +123,7 @@ std::vector<std::optional<GlobalHeading>> smoothed_headings_for(
     auto& h = out[f.index];
     const auto& n = norths[i];
     if (!h || !n) continue;
+    h->source = settings.source;  // the causal run's palm north (palm_complementary) is not used
     h->heading_deg = wrap_360((std::atan2(f.walk_level.x(), f.walk_level.y()) - n->first) / kDeg + decl);
     const double sn = n->second / kDeg;
     const double sl = events[f.index].local_sigma_deg.value_or(settings.local_sigma_deg);

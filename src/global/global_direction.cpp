@@ -126,6 +126,7 @@ struct GlobalDirection::Impl {
   // complementary baseline
   bool have_comp = false;
   double comp_alpha = 0.0;
+  double palm_alpha = 0.0;  // rad, the palm's complementary north (palm_complementary), per block
   double track_alpha = 0.0;  // rad, north in the levelled frame (tracking filter)
   double track_drift = 0.0;  // rad/s, its drift
   RobustNorth robust;        // NorthSource::robust (the tracking loop runs beside it)
@@ -380,7 +381,7 @@ struct GlobalDirection::Impl {
     // Azimuths by atan2_fast (a few ulp from std::atan2, a third of its cost). Only the selected
     // source's filter runs (north() reads no other).
     if (!have_comp) {
-      comp_alpha = track_alpha = detail::atan2_fast(level.x(), level.y());
+      comp_alpha = track_alpha = palm_alpha = detail::atan2_fast(level.x(), level.y());
       track_drift = 0.0;
       have_comp = true;
       north_block_sum.setZero();
@@ -402,8 +403,11 @@ struct GlobalDirection::Impl {
       // their first sample: RawReadersEqualNative).
       north_block_sum += level;
       if (t >= north_block_end) {
-        track(detail::atan2_fast(north_block_sum.x(), north_block_sum.y()),
-              std::clamp(t - north_step_t, 0.0, 1.0));
+        const double raw = detail::atan2_fast(north_block_sum.x(), north_block_sum.y());
+        const double dt = std::clamp(t - north_step_t, 0.0, 1.0);
+        track(raw, dt);
+        if (s.source == NorthSource::robust && s.palm_complementary)
+          palm_alpha = wrap_pi(palm_alpha + std::min(dt / s.complementary_tau, 1.0) * wrap_pi(raw - palm_alpha));
         north_block_sum.setZero();
         north_step_t = t;
         north_block_end = next_block_end(t);
@@ -457,7 +461,12 @@ struct GlobalDirection::Impl {
   }
 
   // North azimuth and its 1-sigma (rad) of the selected source at t.
-  [[nodiscard]] std::optional<std::pair<double, double>> north(double t) const {
+  [[nodiscard]] bool palm_north(Placement placement) const {
+    return s.source == NorthSource::robust && s.palm_complementary && placement == Placement::palm && have_comp;
+  }
+
+  [[nodiscard]] std::optional<std::pair<double, double>> north(double t, Placement placement = Placement::unknown) const {
+    if (palm_north(placement)) return std::pair{palm_alpha, s.complementary_sigma_deg * kDeg};
     switch (s.source) {
       case NorthSource::compass: {
         const auto a = compass_azimuth();
@@ -505,15 +514,16 @@ void GlobalDirection::update_step(double t, const Vec3& walk_level, const Quat& 
 
 std::optional<GlobalHeading> GlobalDirection::heading(double t, const Vec3& walk_level,
                                                       const Quat& device_to_level,
-                                                      std::optional<double> local_sigma_deg) const {
+                                                      std::optional<double> local_sigma_deg,
+                                                      Placement placement) const {
   const Impl& m = *impl_;
   const Vec3 w(walk_level.x(), walk_level.y(), 0.0);
   if (w.norm() < 1e-9) return std::nullopt;
-  const auto n = m.north(t);
+  const auto n = m.north(t, placement);
   if (!n) return std::nullopt;
   const double decl = m.s.have_declination ? m.s.declination_deg : 0.0;
   GlobalHeading h;
-  h.source = m.s.source;
+  h.source = m.palm_north(placement) ? NorthSource::complementary : m.s.source;
   h.heading_deg = wrap_360((azimuth(w) - n->first) / kDeg + decl);
   const double sn = n->second / kDeg;
   const double sl = local_sigma_deg.value_or(m.s.local_sigma_deg);

@@ -176,6 +176,33 @@ TEST(GlobalDirection, TrackingInBlocksFollowsThePerSampleFilter) {
   }
 }
 
+TEST(GlobalDirection, ThePalmTakesTheComplementarysNorthBesideTheRobustFit) {
+  // North steps from 20 to 60 deg at 60 s. Five seconds on, the complementary (tau 10 s) has
+  // come 1 - exp(-0.5) of the way (35.7 deg) while the robust fit, whose window is still mostly
+  // at 20, stays there. A palm step gets the former (and says so), any other step the latter;
+  // with palm_complementary off, the palm gets the robust fit too.
+  for (bool palm_complementary : {true, false}) {
+    GlobalDirectionSettings st;
+    st.source = NorthSource::robust;
+    st.palm_complementary = palm_complementary;
+    GlobalDirection gd(st);
+    for (double t = 0.0; t < 65.0; t += 0.02)
+      gd.update_magnetometer(t, earth(t < 60.0 ? 20.0 : 60.0), Quat::Identity());
+    const auto palm = gd.heading(65.0, Vec3::UnitY(), Quat::Identity(), std::nullopt, Placement::palm);
+    const auto other = gd.heading(65.0, Vec3::UnitY(), Quat::Identity(), std::nullopt, Placement::pocket);
+    ASSERT_TRUE(palm && other);
+    EXPECT_LT(diff_deg(other->heading_deg, -20.0), 2.0);
+    EXPECT_EQ(other->source, NorthSource::robust);
+    if (palm_complementary) {
+      EXPECT_NEAR(eval::wrap_deg(-palm->heading_deg), 20.0 + 40.0 * (1.0 - std::exp(-0.5)), 1.5);
+      EXPECT_EQ(palm->source, NorthSource::complementary);
+    } else {
+      EXPECT_NEAR(palm->heading_deg, other->heading_deg, 1e-9);
+      EXPECT_EQ(palm->source, NorthSource::robust);
+    }
+  }
+}
+
 TEST(GlobalDirection, RobustIsTheDefaultNorthOfTheEstimator) {
   EXPECT_EQ(EstimatorSettings{}.global.source, NorthSource::robust);
 }
@@ -218,6 +245,10 @@ TEST(GlobalDirection, SimulatedCorridorWithDipoles) {
   const Trace tr = sim::simulate(ss);
   auto events = run_estimator(tr);
   GlobalDirectionSettings gs;
+  // The robust fit itself on this palm walk (the default takes the complementary's north in
+  // the palm: palm_complementary, fitted on real walks; here, against simulated dipoles, the
+  // fit is the better of the two).
+  gs.palm_complementary = false;
   const Vec3 ned = ss.earth_field_ned_uT;
   gs.declination_deg = std::atan2(ned.y(), ned.x()) / kDeg;
   gs.have_declination = true;

@@ -128,7 +128,11 @@ TEST(InriaNorthSources, TrackingAndRobustAgainstTheComplementaryAndTheTargets) {
       if (!dist) {
         EXPECT_LT(t.median, c.median) << row;
       }
-      if (!(dist && p == Placement::palm)) {
+      if (p == Placement::palm) {
+        // In the palm the default's north is the complementary's, one step per 0.1 s block
+        // (GlobalDirectionSettings::palm_complementary): the same to a fraction of a degree.
+        EXPECT_NEAR(r.median, c.median, 0.3) << row;
+      } else {
         EXPECT_LT(r.median, c.median) << row;
       }
       if (dist && p != Placement::palm) {

@@ -42,7 +42,9 @@ void add_estimator_options(CLI::App& cmd, EstimatorOptions& o) {
   cmd.add_option("--north", o.north,
                  "north source for heading_deg: robust (north where most compass readings of\n"
                  "the last 60 s agree, with its drift: a Tukey-biweight fit that leaves the\n"
-                 "disturbed ones out), tracking (gyro + compass complementary filter that also\n"
+                 "disturbed ones out; for steps in the palm, held level and steady, the plain\n"
+                 "complementary filter's north, which was the better there, and north_source\n"
+                 "says so), tracking (gyro + compass complementary filter that also\n"
                  "learns the gyroscope's drift, time 15 s), complementary (the plain baseline,\n"
                  "tau 10 s), fusion (Kalman filter with gated, adaptive compass updates), imt\n"
                  "(Iterative Magnetic Triangulation, paper section 4.3), compass (raw\n"

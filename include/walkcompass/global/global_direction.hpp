@@ -68,6 +68,14 @@ struct GlobalDirectionSettings {
   /// The robust window fit (NorthSource::robust; its tracking loop above supplies a drift
   /// candidate and north until its first reading)
   RobustNorthSettings robust;
+  /// With NorthSource::robust, causal only: for a step in the palm (heading()'s placement),
+  /// north from the complementary filter (complementary_tau, one step per north_block) instead
+  /// of the robust fit. In the palm the phone is held level and steady and the plain mean beat
+  /// the fit on both Inria users (north only, placement given, disturbed / undisturbed
+  /// medians: Guillaume 4.4 / 3.1 against 5.8 / 3.2 deg, Thibaud 6.2 / 2.4 against 8.7 / 2.2),
+  /// whose slope, extrapolated to the window's end, carries a disturbance on (docs/global.md,
+  /// "North in the palm"). Offline (--smooth) the centred fit has no such end and is kept.
+  bool palm_complementary = true;
   // Fusion (Kalman) tunables, each with its unit:
   double yaw_bias_noise = 1e-4;     ///< rad/s/sqrt(s), random walk of the frame's yaw drift
   double north_noise = 1e-3;        ///< rad/sqrt(s), random walk of north in the frame
@@ -148,9 +156,12 @@ class GlobalDirection {
   /// The heading of `walk_level` at time t; empty until north is known. `local_sigma_deg`: the
   /// walking direction's own 1-sigma (deg, StepEvent::local_sigma_deg), combined in quadrature
   /// with north's; empty: settings().local_sigma_deg.
+  /// `placement`: where the phone is at this step (the palm may take another north:
+  /// GlobalDirectionSettings::palm_complementary).
   [[nodiscard]] std::optional<GlobalHeading> heading(
       double t, const Vec3& walk_level, const Quat& device_to_level,
-      std::optional<double> local_sigma_deg = std::nullopt) const;
+      std::optional<double> local_sigma_deg = std::nullopt,
+      Placement placement = Placement::unknown) const;
   void reset();
   [[nodiscard]] const GlobalDirectionSettings& settings() const noexcept;
 
