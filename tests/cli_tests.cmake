@@ -21,6 +21,10 @@ set_tests_properties(cli.run_missing_trace_message PROPERTIES LABELS cli
   PASS_REGULAR_EXPRESSION "no_such_trace: no such (trace directory|file or directory)")
 
 add_test(NAME cli.eval_sample COMMAND ${WC} eval ${SAMPLE} --json ${CMAKE_CURRENT_BINARY_DIR}/sample_eval.json)
+# --per-trace: the global heading per trace too, the trace named in its row.
+add_test(NAME cli.eval_per_trace_heading COMMAND ${WC} eval ${SAMPLE} --per-trace)
+set_tests_properties(cli.eval_per_trace_heading PROPERTIES LABELS cli PASS_REGULAR_EXPRESSION
+  "## Global heading per trace[^#]*\\| pocket: Thibaud_Nexus5_NoDist_FrontPocket +\\| nodist")
 set_tests_properties(cli.eval_sample PROPERTIES LABELS cli PASS_REGULAR_EXPRESSION "walkcompass")
 
 add_test(NAME cli.simulate COMMAND ${WC} simulate -o ${CMAKE_CURRENT_BINARY_DIR}/sim_trace

@@ -237,6 +237,19 @@ void run_eval(const EvalOptions& o) {
   if (o.per_trace) {
     out << "\n## Per trace\n\n";
     eval::print_trace_table(out, report.traces, report.settings);
+    // The global heading per trace: each trace its own group (placement column: "placement:
+    // trace").
+    std::vector<eval::HeadingGroup> rows;
+    for (const auto& t : report.traces) {
+      if (t.heading_scored.empty()) continue;
+      for (auto g : eval::aggregate_heading({t})) {
+        g.placement_label += ": " + t.trace;
+        rows.push_back(std::move(g));
+      }
+    }
+    out << "\n## Global heading per trace (north source: " << o.est.north
+        << (o.est.smooth ? ", smoothed forward and backward (offline)" : "") << ")\n\n";
+    eval::print_heading_table(out, rows);
   }
   out.flush();
 
@@ -296,7 +309,7 @@ void register_eval(CLI::App& app) {
                 "same as --placement meta: use meta.json's placement instead of the classifier (where it is palm, pocket, "
                 "swing or ear)");
   sub->add_option("--filter", opts->filter, "only traces whose path contains SUBSTRING");
-  sub->add_flag("--per-trace", opts->per_trace, "also print one row per trace");
+  sub->add_flag("--per-trace", opts->per_trace, "also print one row per trace (local direction and global heading)");
   sub->add_flag("--by-os", opts->by_os, "also split the groups by meta.json's os");
   sub->add_flag("--json-no-events", opts->no_events_in_json,
                 "leave the per-event error lists out of the JSON file");
