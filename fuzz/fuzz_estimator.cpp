@@ -87,6 +87,8 @@ void settings_from(Bytes& in, wc_settings& c) {
   c.placement = a % 5;
   c.method = (a / 5) % 2;
   c.north_source = (a / 10) % 6;  // every wc_north_source
+  c.palm_complementary_north = (b >> 7) & 1;
+  c.palm_turn_lead_s = (a & 0x20) ? 0.0 : 0.5;
   if ((a & 0x80) == 0) return;  // defaults, apart from placement and method
   const double history[] = {5.0, 0.05, 0.5, 10.0};
   const double gap[] = {1.0, 1e-3, 0.1, 100.0};

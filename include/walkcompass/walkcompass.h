@@ -51,7 +51,7 @@ extern "C" {
 #endif
 
 /** Version of this interface (bumped when a struct layout or a signature changes). */
-#define WC_API_VERSION 2
+#define WC_API_VERSION 3
 
 /** Result of every call that can fail. WC_OK is 0; every error is negative. */
 typedef enum wc_status {
@@ -128,6 +128,14 @@ typedef struct wc_settings {
   double site_lon_deg;        /**< degrees east, -180..360 (with has_site) */
   double site_alt_km;         /**< km above the WGS-84 ellipsoid, -1..850 (with has_site) */
   double site_year;           /**< decimal year of the recording, 2024..2031 (2026.5: early July) */
+  /** s, 0..2: in the palm, the walking direction is turned toward a turn by atan(this x turn
+   * rate): held ahead of the body, the phone moves sideways in a turn, and this is its own
+   * direction of travel (0.5); 0 = the body's direction. Since WC_API_VERSION 3. */
+  double palm_turn_lead_s;
+  /** 1 (default): with WC_NORTH_ROBUST, steps in the palm take the complementary filter's north
+   * (it was the better there on every set of real walks); 0: the robust fit for every step.
+   * Since WC_API_VERSION 3. */
+  int32_t palm_complementary_north;
 } wc_settings;
 
 /** One detected heel strike and the walking direction estimated for it. */

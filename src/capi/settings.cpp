@@ -84,6 +84,16 @@ bool to_estimator_settings(const wc_settings& c, EstimatorSettings& s, std::stri
     why = "settings.north_source must be one of wc_north_source (0..5)";
     return false;
   }
+  if (!in_range(c.palm_turn_lead_s, 0.0, 2.0)) {
+    why = "settings.palm_turn_lead_s must be in [0, 2] s";
+    return false;
+  }
+  if (c.palm_complementary_north != 0 && c.palm_complementary_north != 1) {
+    why = "settings.palm_complementary_north must be 0 or 1";
+    return false;
+  }
+  s.local.palm_turn_lead = c.palm_turn_lead_s;
+  s.global.palm_complementary = c.palm_complementary_north == 1;
   if (c.has_site != 0 && c.has_site != 1) { why = "settings.has_site must be 0 or 1"; return false; }
   if (c.has_site == 1) {
     if (!in_range(c.site_lat_deg, -90.0, 90.0)) {

@@ -28,9 +28,13 @@ TEST(CapiSettings, EveryFieldIsMapped) {
   c.max_turn_rate = 1.5;
   c.warmup_steps = 5;
   c.placement_min_confidence = 0.8;
+  c.palm_turn_lead_s = 0.0;
+  c.palm_complementary_north = 0;
   EstimatorSettings s;
   std::string why;
   ASSERT_TRUE(to_estimator_settings(c, s, why)) << why;
+  EXPECT_EQ(s.local.palm_turn_lead, 0.0);
+  EXPECT_FALSE(s.global.palm_complementary);
   EXPECT_EQ(s.placement.forced, Placement::swing);
   EXPECT_EQ(s.local.method, LdeMethod::paper);
   EXPECT_EQ(s.history, 7.0);
@@ -58,6 +62,8 @@ TEST(CapiSettings, DefaultsMapToTheDefaults) {
   EXPECT_EQ(s.local.warmup_steps, d.local.warmup_steps);
   EXPECT_EQ(s.global.source, d.global.source);
   EXPECT_EQ(s.global.have_declination, d.global.have_declination);  // magnetic north
+  EXPECT_EQ(s.local.palm_turn_lead, d.local.palm_turn_lead);
+  EXPECT_EQ(s.global.palm_complementary, d.global.palm_complementary);
 }
 
 TEST(CapiSettings, NorthSourceAndSite) {
@@ -124,6 +130,14 @@ TEST(CapiSettings, ABadFieldIsNamed) {
   c.history_s = std::nan("");
   EXPECT_FALSE(to_estimator_settings(c, s, why));
   EXPECT_NE(why.find("settings.history_s"), std::string::npos) << why;
+  wc_settings_default(&c);
+  c.palm_turn_lead_s = 2.5;
+  EXPECT_FALSE(to_estimator_settings(c, s, why));
+  EXPECT_NE(why.find("settings.palm_turn_lead_s"), std::string::npos) << why;
+  wc_settings_default(&c);
+  c.palm_complementary_north = 2;
+  EXPECT_FALSE(to_estimator_settings(c, s, why));
+  EXPECT_NE(why.find("settings.palm_complementary_north"), std::string::npos) << why;
 }
 
 }  // namespace

@@ -104,6 +104,8 @@ void wc_settings_default(wc_settings* c) {
   c->has_site = 0;
   c->site_lat_deg = c->site_lon_deg = c->site_alt_km = 0.0;
   c->site_year = 2026.0;
+  c->palm_turn_lead_s = s.local.palm_turn_lead;
+  c->palm_complementary_north = s.global.palm_complementary ? 1 : 0;
 }
 
 wc_status wc_create(const wc_settings* settings, wc_estimator** out) {
