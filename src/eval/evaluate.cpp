@@ -17,18 +17,20 @@
 namespace walkcompass::eval {
 namespace {
 
-// Adds `name` to a '+'-joined, sorted list of source names unless it is already there.
-void add_source(std::string& list, std::string_view name) {
-  if (name.empty()) return;
+// Merges the '+'-joined source names of `more` into the '+'-joined list `list`: each once, sorted.
+void add_source(std::string& list, std::string_view more) {
   std::vector<std::string> names;
-  for (std::size_t a = 0; a < list.size();) {
-    const std::size_t b = std::min(list.find('+', a), list.size());
-    names.emplace_back(list.substr(a, b - a));
-    a = b + 1;
-  }
-  if (std::find(names.begin(), names.end(), name) != names.end()) return;
-  names.emplace_back(name);
+  const auto split = [&names](std::string_view l) {
+    for (std::size_t a = 0; a < l.size();) {
+      const std::size_t b = std::min(l.find('+', a), l.size());
+      if (b > a) names.emplace_back(l.substr(a, b - a));
+      a = b + 1;
+    }
+  };
+  split(list);
+  split(more);
   std::sort(names.begin(), names.end());
+  names.erase(std::unique(names.begin(), names.end()), names.end());
   list.clear();
   for (const auto& n : names) list += (list.empty() ? "" : "+") + n;
 }
@@ -248,11 +250,7 @@ std::vector<HeadingGroup> aggregate_heading(const std::vector<TraceResult>& trac
     p.g.dataset = t.dataset;
     p.g.placement_label = t.placement_label;
     p.g.disturbance = dist;
-    for (std::size_t a = 0; a < t.north_source.size();) {
-      const std::size_t b = std::min(t.north_source.find('+', a), t.north_source.size());
-      add_source(p.g.north_source, std::string_view(t.north_source).substr(a, b - a));
-      a = b + 1;
-    }
+    add_source(p.g.north_source, t.north_source);
     ++p.g.traces;
     for (const auto& s : t.heading_scored) {
       p.h.push_back(s.error_deg);

@@ -391,7 +391,7 @@ struct GlobalDirection::Impl {
       // The baseline as issue 3 defines it: one step per sample.
       const double raw = detail::atan2_fast(level.x(), level.y());
       const double dt = std::clamp(t - north_step_t, 0.0, 1.0);
-      comp_alpha = wrap_pi(comp_alpha + std::min(dt / s.complementary_tau, 1.0) * wrap_pi(raw - comp_alpha));
+      comp_alpha = complementary_step(comp_alpha, raw, dt);
       north_step_t = t;
     } else if (s.source == NorthSource::tracking || s.source == NorthSource::robust) {
       // One step per block of samples (s.north_block) on the azimuth of their mean levelled
@@ -407,7 +407,7 @@ struct GlobalDirection::Impl {
         const double dt = std::clamp(t - north_step_t, 0.0, 1.0);
         track(raw, dt);
         if (s.source == NorthSource::robust && s.palm_complementary)
-          palm_alpha = wrap_pi(palm_alpha + std::min(dt / s.complementary_tau, 1.0) * wrap_pi(raw - palm_alpha));
+          palm_alpha = complementary_step(palm_alpha, raw, dt);
         north_block_sum.setZero();
         north_step_t = t;
         north_block_end = next_block_end(t);
@@ -429,6 +429,12 @@ struct GlobalDirection::Impl {
     }
     have_mag = true;
     last_mag_t = t;
+  }
+
+  // One step of the first-order complementary filter (tau complementary_tau) toward `raw`: the
+  // baseline per sample, the palm's north (palm_complementary) per block.
+  [[nodiscard]] double complementary_step(double alpha, double raw, double dt) const {
+    return wrap_pi(alpha + std::min(dt / s.complementary_tau, 1.0) * wrap_pi(raw - alpha));
   }
 
   // Tracking filter: north in the levelled frame drifts at the gyroscope's residual bias about
