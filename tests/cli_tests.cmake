@@ -80,6 +80,9 @@ set_tests_properties(cli.run_bad_date PROPERTIES LABELS cli WILL_FAIL TRUE)
 add_test(NAME cli.run_palm_turn_lead_range COMMAND ${WC} run ${SAMPLE} --palm-turn-lead 5)
 set_tests_properties(cli.run_palm_turn_lead_range PROPERTIES LABELS cli
   PASS_REGULAR_EXPRESSION "--palm-turn-lead: Value 5 not in range 0[.0]* to 2")
+add_test(NAME cli.run_palm_axis_tilt_range COMMAND ${WC} run ${SAMPLE} --palm-axis-tilt -1)
+set_tests_properties(cli.run_palm_axis_tilt_range PROPERTIES LABELS cli
+  PASS_REGULAR_EXPRESSION "--palm-axis-tilt: Value -1 not in range 0[.0]* to 45")
 
 # walkcompass batch: one good trace, one with a malformed row and one without its header; the
 # good one's output is written (the same as `run`'s), the malformed row is counted (and fails the

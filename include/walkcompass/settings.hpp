@@ -133,6 +133,18 @@ struct LocalDirectionSettings {
   double palm_axis_hold_deg = 10.0;
   /// steps (1..256) of that median; the pull waits until all of them are in
   int palm_axis_hold_steps = 40;
+  /// deg, error of the levelled frame's vertical the palm's direction rule cannot see (an
+  /// accelerometer bias, a hand that rocks with the bounce): it turns the estimate by up to this
+  /// x the rule's tilt sensitivity (StepDirection::tilt_sensitivity, median of the last
+  /// palm_axis_hold_steps). So the walk's offset from the screen axis says "held off square"
+  /// only beyond max(palm_axis_hold_deg, this x sensitivity), and where this x sensitivity
+  /// reaches palm_axis_gate_deg the estimate cannot resolve the axis at all: the pull applies
+  /// without waiting for the evidence. 15: twice the ~7 deg that the ms-ilc phones' vertical is
+  /// off (shifting their x acceleration by 1.0-1.3 m/s^2 brings their estimates onto the walk);
+  /// ms-ilc heading 25.0 -> 14.6 deg, Inria palm 7.6 -> 7.7. The price: a phone that bounces so
+  /// and is held 15 deg off square is taken for square. 0 = the evidence test alone
+  /// (docs/accuracy.md, "ms-ilc palm")
+  double palm_axis_tilt_deg = 15.0;
   /// 1-sigma of an estimate = sigma_per_spread x the median angle (deg) of the filtered steps
   /// from it, at least sigma_floor_deg (StepEvent::local_sigma_deg; docs/global.md)
   double sigma_per_spread = 1.56;

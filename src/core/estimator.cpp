@@ -102,8 +102,11 @@ struct Estimator::Impl {
         pending(kMaxPendingSteps),
         done(kMaxHistorySteps),
         out(kMaxQueuedEvents),
-        axis_offsets(static_cast<std::size_t>(std::clamp(s.local.palm_axis_hold_steps, 1, 256))) {
-    offset_scratch.reserve(axis_offsets.capacity());
+        axis_offsets_y(static_cast<std::size_t>(std::clamp(s.local.palm_axis_hold_steps, 1, 256))),
+        axis_offsets_x(axis_offsets_y.capacity()),
+        axis_pairs(axis_offsets_y.capacity()),
+        tilt_sensitivities(axis_offsets_y.capacity()) {
+    offset_scratch.reserve(axis_offsets_y.capacity());
     if constexpr (!kMirrorHistory) window_scratch.reserve(buffer.capacity());
     same.reserve(kMaxHistorySteps);
     same_w.reserve(kMaxHistorySteps);
@@ -131,8 +134,11 @@ struct Estimator::Impl {
   RingBuffer<PendingStep> pending;  // heel strikes waiting for the samples that follow them
   RingBuffer<DoneStep> done;        // the last kMaxHistorySteps steps' raw directions
   RingBuffer<StepEvent> out;        // events not yet polled
-  RingBuffer<double> axis_offsets;   // deg, palm estimates from their nearest screen axis
+  // deg, palm estimates from the phone's levelled +-y and +-x axes; which pair was nearer (0: y)
+  RingBuffer<double> axis_offsets_y, axis_offsets_x;
+  RingBuffer<int> axis_pairs;
   std::vector<double> offset_scratch;  // their median (capacity reserved)
+  RingBuffer<double> tilt_sensitivities;  // rad/rad, the last palm steps' (StepDirection)
   std::vector<Vec3> same;              // median filter scratch (capacity kMaxHistorySteps)
   std::vector<double> same_w;         // their strengths (capacity kMaxHistorySteps)
   std::vector<double> median_scratch;  // median_direction scratch (capacity kMaxHistorySteps)
@@ -170,7 +176,10 @@ struct Estimator::Impl {
     buffer.clear();
     pending.clear();
     done.clear();
-    axis_offsets.clear();
+    axis_offsets_y.clear();
+    axis_offsets_x.clear();
+    axis_pairs.clear();
+    tilt_sensitivities.clear();
     last_turn_rate = 0.0;
     last_yaw_rate = 0.0;
     last_dropped_t = -1e300;
@@ -378,6 +387,7 @@ struct Estimator::Impl {
     }
     DoneStep d;
     d.index = p.index;
+    if (dir && e.placement == Placement::palm) tilt_sensitivities.push_back(dir->tilt_sensitivity);
     if (dir) {
       d.local = (q_at_t.conjugate() * dir->world).normalized();
       d.strength = dir->strength;
@@ -504,11 +514,14 @@ struct Estimator::Impl {
   }
 
   // Palm prior: a phone held in the palm is looked at, so it is mostly held square to the walk,
-  // one of its screen axes (+-x, +-y; on the corpus +y) near the walking direction. Pull the
-  // estimate toward the nearest levelled screen axis when it lies within the gate, but only
+  // one of its screen axes (+-y portrait, +-x landscape; on the corpus +y) near the walking
+  // direction. Pull the estimate toward the walk's levelled screen axis when it lies within the
+  // gate, but only
   //  - while this walk's estimates sit near that axis: the median signed angle of the last
   //    palm_axis_hold_steps estimates from it is within palm_axis_hold_deg (a phone held 15 deg
-  //    or more off square gives estimates that far off, and keeps them);
+  //    or more off square gives estimates that far off, and keeps them), or within what an
+  //    unseen error of the vertical could turn them by (palm_axis_tilt_deg x their median
+  //    tilt sensitivity: a phone that bounces with the body, ms-ilc);
   //  - by less in turns (the axis leads the walk there; the device-y baseline's error on Inria
   //    is ~1.8 times its straight-walking error): the weight fades to 0 at palm_axis_turn_rate.
   // The sign stays the estimate's (walking backward still reverses it). docs/accuracy.md,
@@ -516,36 +529,65 @@ struct Estimator::Impl {
   Vec3 apply_axis_prior(const Vec3& axis, const Vec3& gravity_dir) {
     const LocalDirectionSettings& ls = settings.local;
     if (ls.palm_axis_prior <= 0.0) return axis;
-    Vec3 best = Vec3::Zero();
-    double best_dot = -2.0;
-    const Vec3 axes[4] = {Vec3(1, 0, 0), Vec3(0, 1, 0), Vec3(-1, 0, 0), Vec3(0, -1, 0)};
-    for (const Vec3& a : axes) {
+    // Per screen-axis pair (y: portrait, x: landscape), its levelled axis on the estimate's side
+    // and the estimate's signed angle from it (deg).
+    struct Pair {
+      Vec3 axis = Vec3::Zero();
+      double dot = -2.0;
+      double off_deg = 0.0;
+      bool level = false;
+    };
+    Pair pairs[2];
+    for (int k = 0; k < 2; ++k) {
+      const Vec3 a = k == 0 ? Vec3::UnitY() : Vec3::UnitX();
       Vec3 h = a - a.dot(gravity_dir) * gravity_dir;
       if (h.norm() < 0.3) continue;  // this axis points mostly up or down
       h.normalize();
-      const double c = h.dot(axis);
-      if (c > best_dot) { best_dot = c; best = h; }
+      if (h.dot(axis) < 0.0) h = -h;
+      pairs[k] = {h, h.dot(axis), std::atan2(h.cross(axis).dot(gravity_dir), h.dot(axis)) * 180.0 / kPi, true};
     }
-    if (best_dot < -1.0) return axis;  // the phone lies on its side: no screen axis is level
+    if (!pairs[0].level && !pairs[1].level) return axis;  // the phone lies on its side
+    // The walk's pair: portrait (y), unless the last palm_axis_hold_steps estimates were
+    // mostly nearer the x pair (a phone held landscape). Not this estimate's nearest pair: an
+    // estimate that wanders past 45 deg would be pulled onto the other pair, 90 deg off.
+    axis_pairs.push_back(!pairs[1].level || (pairs[0].level && pairs[0].dot >= pairs[1].dot) ? 0 : 1);
+    int landscape = 0;
+    for (const int v : axis_pairs) landscape += v;
+    const bool held_landscape =
+        !pairs[0].level || (pairs[1].level && axis_pairs.full() && 2 * landscape > static_cast<int>(axis_pairs.size()));
+    const Pair& best = pairs[held_landscape ? 1 : 0];
     if (ls.palm_axis_hold_deg < ls.palm_axis_gate_deg) {
-      const double off_deg =
-          std::atan2(best.cross(axis).dot(gravity_dir), best.dot(axis)) * 180.0 / kPi;
-      axis_offsets.push_back(off_deg);
-      // Until the ring is full the evidence is too little (and the walk's first estimates are
-      // still converging: waiting for half of it let a phone held 15 deg off through).
-      if (!axis_offsets.full()) return axis;
-      offset_scratch.assign(axis_offsets.begin(), axis_offsets.end());  // capacity reserved
-      const auto mid = offset_scratch.begin() + static_cast<std::ptrdiff_t>(offset_scratch.size() / 2);
-      std::nth_element(offset_scratch.begin(), mid, offset_scratch.end());
-      if (std::abs(*mid) > ls.palm_axis_hold_deg) return axis;
+      axis_offsets_y.push_back(pairs[0].off_deg);
+      axis_offsets_x.push_back(pairs[1].off_deg);
+      // What the estimates cannot resolve: an error of the vertical turns them by up to
+      // palm_axis_tilt_deg x their sensitivity to it. An offset within that is no evidence of a
+      // phone held off square; where it spans the gate, no evidence can come (docs/accuracy.md,
+      // "ms-ilc palm").
+      const double blur_deg = ls.palm_axis_tilt_deg * median_of(tilt_sensitivities);
+      if (blur_deg < ls.palm_axis_gate_deg) {
+        // Until the ring is full the evidence is too little (and the walk's first estimates are
+        // still converging: waiting for half of it let a phone held 15 deg off through).
+        const RingBuffer<double>& offsets = held_landscape ? axis_offsets_x : axis_offsets_y;
+        if (!offsets.full()) return axis;
+        if (std::abs(median_of(offsets)) > std::max(ls.palm_axis_hold_deg, blur_deg)) return axis;
+      }
     }
-    if (best_dot < std::cos(ls.palm_axis_gate_deg * kPi / 180.0)) return axis;
+    if (best.dot < std::cos(ls.palm_axis_gate_deg * kPi / 180.0)) return axis;
     double w = ls.palm_axis_prior;
     if (ls.palm_axis_turn_rate > 0.0)
       w *= std::clamp(1.0 - last_turn_rate / ls.palm_axis_turn_rate, 0.0, 1.0);
     if (w <= 0.0) return axis;
-    const Vec3 m = (1.0 - w) * axis + w * best;
+    const Vec3 m = (1.0 - w) * axis + w * best.axis;
     return m.norm() > 1e-9 ? Vec3(m.normalized()) : axis;
+  }
+
+  // The median of a ring's values (0 when empty), in offset_scratch (capacity reserved).
+  double median_of(const RingBuffer<double>& values) {
+    if (values.empty()) return 0.0;
+    offset_scratch.assign(values.begin(), values.end());
+    const auto mid = offset_scratch.begin() + static_cast<std::ptrdiff_t>(offset_scratch.size() / 2);
+    std::nth_element(offset_scratch.begin(), mid, offset_scratch.end());
+    return *mid;
   }
 
   // Turn lead in the palm: the phone is held ahead of the body's vertical axis (by r), so while

@@ -92,6 +92,52 @@ TEST(PalmAxisPrior, LeavesAPhoneHeldOffSquareToItsEstimate) {
   EXPECT_GT(half.from_y_deg, snapped.from_y_deg + 3.0);
 }
 
+// A phone that bounces with the body (held rigidly: all of the trunk's 3 cm bounce, a weak
+// forward surge), as the ms-ilc surveyors' phones do: there the direction rule is ~2 times as
+// sensitive to an error of the vertical as the direction itself (StepDirection::tilt_sensitivity),
+// and an accelerometer bias of 1 m/s^2 across the phone (6 deg of tilt) turns it ~20 deg.
+Trace bouncing_palm_walk(double yaw_deg, double accel_bias_x) {
+  sim::SimSettings s;
+  s.seed = 5;
+  s.placement = Placement::palm;
+  s.phone_pitch_deg = 30.0;
+  s.phone_yaw_deg = yaw_deg;
+  s.duration_s = 60.0;
+  s.palm_transmission = 1.0;
+  s.bounce_amplitude_m = 0.03;
+  s.forward_velocity_amplitude_mps = 0.05;
+  s.accel_bias_mps2 = Vec3(accel_bias_x, 0.0, 0.0);
+  return sim::simulate(s);
+}
+
+TEST(PalmAxisPrior, PullsABouncingPhoneWhoseEstimateTheVerticalsErrorTurned) {
+  const Trace trace = bouncing_palm_walk(0.0, -1.0);
+  EstimatorSettings evidence_only = palm_settings(1.0);
+  evidence_only.local.palm_axis_tilt_deg = 0.0;
+  const Result free = run(trace, palm_settings(0.0));
+  const Result without = run(trace, evidence_only);
+  const Result by_default = run(trace, palm_settings(1.0));
+  // Held square, estimated 15-20 deg off: the evidence test alone takes that for a phone held off
+  // square ...
+  EXPECT_GT(free.error_deg, 12.0);
+  EXPECT_NEAR(without.error_deg, free.error_deg, 1.0);
+  // ... while the default sees that the estimates cannot resolve it (palm_axis_tilt_deg x their
+  // sensitivity is beyond their offset) and takes the screen axis.
+  EXPECT_LT(by_default.from_y_deg, 1.0);
+  EXPECT_LT(by_default.error_deg, 6.0);
+}
+
+TEST(PalmAxisPrior, ABouncingPhoneHeldOffSquareIsPulledToo) {
+  // The price (docs/accuracy.md, "ms-ilc palm"): the same bouncing walk with an exact vertical
+  // and the phone held 15 deg off square. The estimate is right, but its offset is within what
+  // an unseen error of the vertical could make, so the default takes the screen axis.
+  const Trace trace = bouncing_palm_walk(15.0, 0.0);
+  EstimatorSettings evidence_only = palm_settings(1.0);
+  evidence_only.local.palm_axis_tilt_deg = 0.0;
+  EXPECT_LT(run(trace, evidence_only).error_deg, 3.0);
+  EXPECT_NEAR(run(trace, palm_settings(1.0)).error_deg, 15.0, 3.0);
+}
+
 TEST(PalmAxisPrior, LeavesAPhoneHeldFarOffSquareAlone) {
   // Held 45 deg off square, 45 deg from both +y and +x: every screen axis is beyond the 40 deg
   // gate, so there is no pull.

@@ -126,14 +126,18 @@ std::optional<StepDirection> hwa_step_direction(const StepWindow& w,
 namespace {
 
 // sum_i w_i a_h(t_i) a_up(t_i + lag): the vertical signal is read by linear interpolation.
-std::optional<Eigen::Vector2d> vertical_covariance(const StepWindow& w, double lag) {
+struct VerticalCovariance {
+  Eigen::Vector2d d;      // m^2/s^4, the horizontal acceleration's covariance with the lagged vertical
+  double vertical = 0.0;  // m^2/s^4, the vertical's own covariance with itself lagged (the same lag)
+};
+std::optional<VerticalCovariance> vertical_covariance(const StepWindow& w, double lag) {
   // Covariance (means removed) over exactly one stride of base samples, phase [-1, 1): the
   // lagged vertical samples may lie outside it, so the window carries margins (StepWindow).
   const auto& smp = w.samples;
   if (w.period <= 0.0 || smp.size() < 8) return std::nullopt;
   const double shift = lag * w.period;
   Eigen::Vector2d sum_hu = Eigen::Vector2d::Zero(), sum_h = Eigen::Vector2d::Zero();
-  double sum_u = 0.0, total = 0.0;
+  double sum_u = 0.0, sum_vu = 0.0, sum_v = 0.0, total = 0.0;
   std::size_t j = 0;
   for (std::size_t i = 0; i < smp.size(); ++i) {
     const double phase = (smp[i].t - w.t) / w.period;
@@ -146,35 +150,46 @@ std::optional<Eigen::Vector2d> vertical_covariance(const StepWindow& w, double l
     // (The levelling is affine: level the interpolated sample once rather than both ends.)
     const double up = w.levelled((1.0 - a) * smp[j].accel + a * smp[j + 1].accel).z();
     const double dw = sample_weight(smp, i);
-    const Eigen::Vector2d h = w.accel(i).head<2>();
+    const Vec3 here = w.accel(i);
+    const Eigen::Vector2d h = here.head<2>();
     sum_hu += dw * up * h;
     sum_h += dw * h;
     sum_u += dw * up;
+    sum_vu += dw * here.z() * up;
+    sum_v += dw * here.z();
     total += dw;
   }
   if (total <= 0.0) return std::nullopt;
-  const Eigen::Vector2d d = sum_hu / total - (sum_h / total) * (sum_u / total);
-  if (d.norm() <= 0.0) return std::nullopt;
-  return d;
+  VerticalCovariance c;
+  c.d = sum_hu / total - (sum_h / total) * (sum_u / total);
+  c.vertical = sum_vu / total - (sum_v / total) * (sum_u / total);
+  if (c.d.norm() <= 0.0) return std::nullopt;
+  return c;
 }
+
+// A tilt error e (rad) of the levelled frame's vertical lets e x the vertical signal into the
+// horizontal plane, which moves d by e x the vertical's lagged covariance with itself: the
+// direction turns by up to that over |d| per radian of tilt.
+double tilt_sensitivity(const VerticalCovariance& c) { return std::abs(c.vertical) / c.d.norm(); }
 
 }  // namespace
 
 std::optional<StepDirection> covariance_step_direction(const StepWindow& w, double lag) {
-  auto d = vertical_covariance(w, lag);
-  if (!d) return std::nullopt;
+  const auto c = vertical_covariance(w, lag);
+  if (!c) return std::nullopt;
   StepDirection out;
-  out.world = Vec3(d->x(), d->y(), 0.0).normalized();
-  out.strength = d->norm();
+  out.world = Vec3(c->d.x(), c->d.y(), 0.0).normalized();
+  out.strength = c->d.norm();
+  out.tilt_sensitivity = tilt_sensitivity(*c);
   return out;
 }
 
 std::optional<StepDirection> axis_sign_step_direction(const StepWindow& w, double lag) {
   auto axis = principal_axis(w);
-  auto d = vertical_covariance(w, lag);
-  if (!axis || !d) return std::nullopt;
+  const auto cov = vertical_covariance(w, lag);
+  if (!axis || !cov) return std::nullopt;
   StepDirection out;
-  const double c = d->dot(axis->head<2>());
+  const double c = cov->d.dot(axis->head<2>());
   out.world = c >= 0.0 ? *axis : -*axis;
   out.strength = std::abs(c);
   return out;

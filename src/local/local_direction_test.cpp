@@ -225,6 +225,34 @@ TEST(CovarianceStepDirection, ToleratesJitter) {
   EXPECT_LT(angle_deg(d->world, walk.forward), 1.0);
 }
 
+TEST(CovarianceStepDirection, TiltSensitivitySaysHowFarATiltOfTheVerticalTurnsIt) {
+  // A weak forward signal (a tenth of CovWalk's) under the full vertical bounce, as a phone
+  // bouncing in a hand gives: then a tilt e (rad) of the levelled frame's vertical, which lets
+  // e x the vertical into the horizontal plane across the walk, turns the direction by
+  // atan(e x tilt_sensitivity).
+  const Vec3 forward = horizontal(30.0), lateral = Vec3::UnitZ().cross(forward);
+  constexpr double kLag = 0.125, kGain = 0.1, kTilt = 3.0 * kDeg;
+  const auto profile = [&](double tilt) {
+    return [=](double p) {
+      return kGain * CovWalk::v(p + kLag) * forward + CovWalk::v(p) * Vec3::UnitZ() +
+             tilt * CovWalk::v(p) * lateral;
+    };
+  };
+  const auto level = covariance_step_direction(Window(profile(0.0), -kPerStep, kPerStep + 9).w, kLag);
+  const auto tilted = covariance_step_direction(Window(profile(kTilt), -kPerStep, kPerStep + 9).w, kLag);
+  ASSERT_TRUE(level && tilted);
+  // The vertical's autocovariance at the lag: 2^2 / 2 cos(2 pi / 8) + 0.5^2 / 2 cos(4 pi / 8).
+  const double autocov = 2.0 * std::cos(kPi / 4.0);
+  EXPECT_NEAR(level->tilt_sensitivity, autocov / (kGain * kMeanV2), 1e-6);
+  EXPECT_GT(level->tilt_sensitivity, 6.0);  // 3 deg of tilt: ~18 deg of direction
+  EXPECT_LT(angle_deg(level->world, forward), 1e-6);
+  EXPECT_NEAR(angle_deg(tilted->world, forward), std::atan(kTilt * level->tilt_sensitivity) / kDeg, 1e-3);
+  // At full strength the same tilt turns it ten times less.
+  const auto strong = covariance_step_direction(Window(CovWalk{forward, kLag, 0.0}, -kPerStep, kPerStep + 9).w, kLag);
+  ASSERT_TRUE(strong);
+  EXPECT_NEAR(strong->tilt_sensitivity, level->tilt_sensitivity * kGain, 1e-6);
+}
+
 // ---- axis_sign_step_direction / principal_axis ------------------------------------------------
 
 // Swing: a dominant stride-frequency arm swing along F, and a small step-periodic forward

@@ -8,6 +8,7 @@
 #include "corpus.hpp"
 #include "walkcompass/estimator.hpp"
 #include "walkcompass/eval/evaluate.hpp"
+#include "walkcompass/global/batch.hpp"
 #include "walkcompass/io/trace_io.hpp"
 
 namespace walkcompass {
@@ -164,6 +165,37 @@ TEST(InriaLocalDirection, PalmMedianAndStraightRows) {
   // the turn lead, docs/accuracy.md "Turn lead in the palm").
   EXPECT_LT(s.median, stats(run, "palm", eval::kMethodDeviceY).median - 2.0);
   EXPECT_LT(s.median, stats(run, "palm", eval::kMethodPca).median);
+}
+
+// ms-ilc (130 mall walks, phones held flat by surveyors, waypoint truth: the heading is all
+// there is to score): the phones bounce with the body (vertical acceleration 2.8-4.5 m/s^2
+// standard deviation against 0.6-1.4 on Inria's texting walks), so the palm rule is 1.9-5.4 times
+// as sensitive to an error of the vertical as the direction itself (Inria 0.3-1.1) and its
+// estimates sit ~20 deg off the phone's y axis. docs/accuracy.md "ms-ilc palm": the screen-axis
+// prior now sees that such an offset is no evidence of a phone held off square (25.0 -> 14.6 deg
+// median).
+TEST(MsIlcPalm, ThePriorTakesTheScreenAxisWhereTheEstimatesCannotResolveIt) {
+  WALKCOMPASS_REQUIRE_CORPUS("ms-ilc");
+  std::vector<double> with, without;
+  for (const auto& dir : io::find_traces(testing::corpus_root() + "/ms-ilc")) {
+    const Trace trace = io::read_trace(dir);
+    EstimatorSettings s;
+    s.global = settings_for_site(trace.meta, s.global);
+    EstimatorSettings evidence_only = s;
+    evidence_only.local.palm_axis_tilt_deg = 0.0;
+    for (const auto& h : eval::evaluate_trace(trace, run_estimator(trace, s)).heading_scored)
+      with.push_back(h.error_deg);
+    for (const auto& h : eval::evaluate_trace(trace, run_estimator(trace, evidence_only)).heading_scored)
+      without.push_back(h.error_deg);
+  }
+  ASSERT_GT(with.size(), 4000u);
+  const auto a = eval::heading_stats(with), b = eval::heading_stats(without);
+  RecordProperty("heading_median", std::to_string(a.median));
+  RecordProperty("heading_median_evidence_only", std::to_string(b.median));
+  EXPECT_LT(a.median, 17.0);
+  EXPECT_LT(a.median, b.median - 7.0);
+  EXPECT_LT(a.p75, b.p75);
+  EXPECT_LT(a.p90, b.p90 + 3.0);
 }
 
 }  // namespace

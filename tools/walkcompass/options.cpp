@@ -23,9 +23,18 @@ void add_estimator_options(CLI::App& cmd, EstimatorOptions& o) {
   cmd.add_option("--palm-axis-prior", o.palm_axis_prior,
                  "0..1: in the palm, pull the walking direction toward the phone's nearest\n"
                  "screen axis (within 40 deg) while the walk's own estimates say the phone is\n"
-                 "held square (their median within 10 deg of that axis over the last 40 steps);\n"
-                 "a phone held further off square keeps its estimate. 0 = no prior at all")
+                 "held square (their median within 10 deg of that axis over the last 40 steps,\n"
+                 "or within what --palm-axis-tilt says they cannot resolve); a phone held\n"
+                 "further off square keeps its estimate. 0 = no prior at all")
       ->check(CLI::Range(0.0, 1.0))
+      ->capture_default_str();
+  cmd.add_option("--palm-axis-tilt", o.palm_axis_tilt_deg,
+                 "deg: error of the vertical that the palm's direction cannot see (accelerometer\n"
+                 "bias, a hand rocking with the bounce); where the vertical bounce dwarfs the\n"
+                 "forward signal it turns the estimate by this x the rule's sensitivity, so an\n"
+                 "offset from the screen axis within that is no evidence of a phone held off\n"
+                 "square, and the prior pulls (docs/accuracy.md, \"ms-ilc palm\"). 0 = off")
+      ->check(CLI::Range(0.0, 45.0))
       ->capture_default_str();
   cmd.add_option("--palm-turn-lead", o.palm_turn_lead,
                  "s: in the palm, turn the walking direction toward a turn by\n"
@@ -132,6 +141,7 @@ EstimatorSettings make_settings(const EstimatorOptions& o, const TraceMeta& meta
     s.placement.forced = placement_from_string(o.placement);
   s.local.palm_axis_prior = o.palm_axis_prior;
   s.local.palm_turn_lead = o.palm_turn_lead;
+  s.local.palm_axis_tilt_deg = o.palm_axis_tilt_deg;
   if (o.anchor != "auto") {
     s.steps.force_anchor = true;
     s.steps.sum_of_axes = o.anchor == "sum";

@@ -27,6 +27,12 @@ struct StepDirection {
   /// (matched-filter rules, whose profile is step-periodic: both steps should agree); 1 where
   /// the rule does not measure it. Used by PlacementRule::max_step_disagreement_deg.
   double step_agreement = 1.0;
+  /// rad per rad: how far the direction turns, at most, per radian of error in the levelled
+  /// frame's vertical (vertical-covariance rule: |the vertical's lagged autocovariance| / |d|;
+  /// 0 where the rule does not measure it). A tilt error lets the vertical bounce into the
+  /// horizontal plane; where the bounce dwarfs the forward signal the direction cannot be
+  /// resolved finer than this times the vertical's error (docs/accuracy.md, "ms-ilc palm").
+  double tilt_sensitivity = 0.0;
 };
 
 /// HWA rule: matched filter over [t - period, t + period).
