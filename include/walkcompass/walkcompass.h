@@ -51,7 +51,7 @@ extern "C" {
 #endif
 
 /** Version of this interface (bumped when a struct layout or a signature changes). */
-#define WC_API_VERSION 3
+#define WC_API_VERSION 4
 
 /** Result of every call that can fail. WC_OK is 0; every error is negative. */
 typedef enum wc_status {
@@ -136,6 +136,12 @@ typedef struct wc_settings {
    * (it was the better there on every set of real walks); 0: the robust fit for every step.
    * Since WC_API_VERSION 3. */
   int32_t palm_complementary_north;
+  /** deg, 0..45: error of the vertical that the palm's direction rule cannot see (an
+   * accelerometer bias, a hand that rocks with the bounce). Where the phone bounces with the
+   * body an offset of the estimates from the screen axis within this x the rule's sensitivity to
+   * it is no evidence of a phone held off square, and the screen-axis prior takes the axis (15;
+   * 0 = the walk's evidence test alone). Since WC_API_VERSION 4. */
+  double palm_axis_tilt_deg;
 } wc_settings;
 
 /** One detected heel strike and the walking direction estimated for it. */

@@ -92,7 +92,12 @@ bool to_estimator_settings(const wc_settings& c, EstimatorSettings& s, std::stri
     why = "settings.palm_complementary_north must be 0 or 1";
     return false;
   }
+  if (!in_range(c.palm_axis_tilt_deg, 0.0, 45.0)) {
+    why = "settings.palm_axis_tilt_deg must be in [0, 45] deg";
+    return false;
+  }
   s.local.palm_turn_lead = c.palm_turn_lead_s;
+  s.local.palm_axis_tilt_deg = c.palm_axis_tilt_deg;
   s.global.palm_complementary = c.palm_complementary_north == 1;
   if (c.has_site != 0 && c.has_site != 1) { why = "settings.has_site must be 0 or 1"; return false; }
   if (c.has_site == 1) {
