@@ -238,7 +238,7 @@ void merge_baseline(TraceResult& r, const TraceResult& baseline) {
 std::vector<HeadingGroup> aggregate_heading(const std::vector<TraceResult>& traces) {
   struct Pool {
     HeadingGroup g;
-    std::vector<double> h, c, no, cno, b, bno;
+    std::vector<double> h, c, no, cno, b, bno, loc;
     std::size_t fix = 0, in_sigma = 0, with_sigma = 0;
   };
   std::map<std::tuple<std::string, std::string, std::string>, Pool> pools;
@@ -259,6 +259,7 @@ std::vector<HeadingGroup> aggregate_heading(const std::vector<TraceResult>& trac
       if (s.compass_north_only_error_deg) p.cno.push_back(*s.compass_north_only_error_deg);
       if (s.baseline_error_deg) p.b.push_back(*s.baseline_error_deg);
       if (s.baseline_north_only_error_deg) p.bno.push_back(*s.baseline_north_only_error_deg);
+      if (s.local_error_deg) p.loc.push_back(*s.local_error_deg);
       p.fix += s.magnetic_fix ? 1 : 0;
       if (s.sigma_deg) {
         ++p.with_sigma;
@@ -275,6 +276,7 @@ std::vector<HeadingGroup> aggregate_heading(const std::vector<TraceResult>& trac
     p.g.compass_north_only = heading_stats(p.cno);
     p.g.baseline = heading_stats(p.b);
     p.g.baseline_north_only = heading_stats(p.bno);
+    p.g.local = heading_stats(p.loc);
     p.g.fix_share = share(p.fix, p.h.size());
     p.g.sigma_coverage = share(p.in_sigma, p.with_sigma);
     out.push_back(std::move(p.g));
@@ -559,6 +561,7 @@ TraceResult evaluate_trace(const Trace& trace, const std::vector<StepEvent>& eve
       if (e.compass_heading_deg) {
         h.compass_error_deg = std::abs(wrap_deg(*e.compass_heading_deg - ta->walk_heading_deg));
       }
+      if (ta->local && e.local) h.local_error_deg = horizontal_angle_deg(*e.local, *ta->local, e.gravity_dir);
       if (ta->local && e.north_device && e.local) {
         const double decl =
             *e.heading_deg - clockwise_deg(*e.north_device, *e.local, e.gravity_dir);
@@ -801,13 +804,14 @@ void print_heading_table(std::ostream& out, const std::vector<HeadingGroup>& gro
          "the same walking direction with the raw compass as north; complementary = with the gyro "
          "+ compass complementary baseline (tau 10 s) as north, at the same events. north only = "
          "the true local "
-         "direction (truth local_*) with the event's north (traces with local truth). fix % = "
+         "direction (truth local_*) with the event's north (traces with local truth); local = "
+         "the local direction's own error at the same events (what the heading owes to it). fix % = "
          "share of those events with a magnetic update at most the fix age old; in 1σ % = share "
          "with error <= the stated 1-sigma.\n\n";
   Table table({"dataset", "placement", "disturbance", "north", "traces", "n", "heading, deg",
                "compass, deg", "complementary, deg", "north only, deg", "compass north only, deg",
-               "complementary north only, deg", "fix %", "in 1σ %"},
-              {false, false, false, false, true, true, true, true, true, true, true, true, true, true});
+               "complementary north only, deg", "local, deg", "fix %", "in 1σ %"},
+              {false, false, false, false, true, true, true, true, true, true, true, true, true, true, true});
   auto triple = [](const HeadingStats& s) {
     return s.n == 0 ? std::string("-")
                     : fmt(s.median, 1) + " / " + fmt(s.p75, 1) + " / " + fmt(s.p90, 1);
@@ -816,7 +820,7 @@ void print_heading_table(std::ostream& out, const std::vector<HeadingGroup>& gro
     table.add({g.dataset, g.placement_label, g.disturbance, g.north_source.empty() ? "-" : g.north_source,
                num(g.traces), num(g.heading.n), triple(g.heading), triple(g.compass),
                triple(g.baseline), triple(g.north_only), triple(g.compass_north_only),
-               triple(g.baseline_north_only), pct(g.fix_share),
+               triple(g.baseline_north_only), triple(g.local), pct(g.fix_share),
                pct(g.sigma_coverage)});
   }
   if (table.empty()) {
@@ -958,6 +962,7 @@ void write_json(std::ostream& out, const EvalReport& report, bool with_events) {
                        {"north_only_signed_deg", opt(e.north_only_signed_deg)},
                        {"compass_north_only_error_deg", opt(e.compass_north_only_error_deg)},
                        {"complementary_north_only_error_deg", opt(e.baseline_north_only_error_deg)},
+                       {"local_error_deg", opt(e.local_error_deg)},
                        {"magnetic_fix", e.magnetic_fix}});
       }
       jt["heading_events"] = std::move(hev);
@@ -979,6 +984,7 @@ void write_json(std::ostream& out, const EvalReport& report, bool with_events) {
                   {"compass_north_only", json_of(g.compass_north_only)},
                   {"complementary", json_of(g.baseline)},
                   {"complementary_north_only", json_of(g.baseline_north_only)},
+                  {"local", json_of(g.local)},
                   {"fix_share", jnum(g.fix_share)},
                   {"sigma_coverage", jnum(g.sigma_coverage)}});
   }

@@ -367,7 +367,19 @@ TEST(EvaluateTrace, NorthOnlyErrorIsSignedAndEveryHeadingEventIsInTheJson) {
     ASSERT_TRUE(h.north_only_signed_deg);
     EXPECT_NEAR(*h.north_only_signed_deg, 10.0, 1e-9);
     EXPECT_NEAR(*h.north_only_error_deg, 10.0, 1e-9);
+    // What the heading owes to the local direction: its own 4 deg.
+    ASSERT_TRUE(h.local_error_deg);
+    EXPECT_NEAR(*h.local_error_deg, 4.0, 1e-9);
   }
+  // Pooled beside the heading (issue 3: the heading no worse than the local error + 3 deg).
+  const auto groups = aggregate_heading({r});
+  ASSERT_EQ(groups.size(), 1u);
+  EXPECT_EQ(groups[0].local.n, ev.size());
+  EXPECT_NEAR(groups[0].local.median, 4.0, 1e-9);
+  std::ostringstream table;
+  print_heading_table(table, groups);
+  EXPECT_NE(table.str().find("local, deg"), std::string::npos);
+  EXPECT_NE(table.str().find("4.0 / 4.0 / 4.0"), std::string::npos);
   EvalReport rep;
   rep.traces = {r};
   std::ostringstream js;
@@ -376,6 +388,8 @@ TEST(EvaluateTrace, NorthOnlyErrorIsSignedAndEveryHeadingEventIsInTheJson) {
   const auto& hev = j.at("traces").at(0).at("heading_events");
   ASSERT_EQ(hev.size(), ev.size());
   EXPECT_NEAR(hev.at(0).at("north_only_signed_deg").get<double>(), 10.0, 1e-9);
+  EXPECT_NEAR(hev.at(0).at("local_error_deg").get<double>(), 4.0, 1e-9);
+  EXPECT_NEAR(j.at("heading_groups").at(0).at("local").at("median_deg").get<double>(), 4.0, 1e-9);
   EXPECT_NEAR(hev.at(0).at("t").get<double>(), 1.05, 1e-12);
   // Without events, none.
   std::ostringstream lean;

@@ -112,6 +112,9 @@ struct HeadingScored {
   /// counter-clockwise from the true one, seen from above).
   std::optional<double> north_only_signed_deg;
   std::optional<double> compass_north_only_error_deg;  ///< the same with the compass's north
+  /// The event's local direction against truth local_* (degrees, horizontal): what the heading
+  /// owes to the local direction, for issue 3's "no worse than the local error + 3 deg".
+  std::optional<double> local_error_deg;
   std::optional<double> sigma_deg;              ///< heading_sigma_deg
   bool magnetic_fix = false;  ///< magnetic_fix_age_s <= heading_fix_max_age
   /// The same two errors (heading, north only) with the gyro + compass complementary baseline
@@ -216,6 +219,7 @@ struct HeadingGroup {
   std::size_t traces = 0;   ///< traces with at least one scored heading
   HeadingStats heading, compass, north_only, compass_north_only;
   HeadingStats baseline, baseline_north_only;  ///< the complementary baseline (merge_baseline)
+  HeadingStats local;  ///< the local direction's error at the same events (local_error_deg)
   double fix_share = 0.0;       ///< share of scored events with a magnetic fix (NaN: none)
   double sigma_coverage = 0.0;  ///< share of scored events with error <= sigma (NaN: none)
 };
