@@ -102,6 +102,25 @@ void RobustNorth::add_reading(double t, double azimuth_rad, double drift_hint) {
   t_fit_ = t;
   refit(t, iterations);
   have_fit_ = true;
+  if (lost_the_present(t)) {
+    search(t, drift_hint);
+    last_search_ = t;  // the next scheduled one search_interval from now
+    refit(t, s_.search_iterations);
+  }
+}
+
+// The newest lost_readings readings, all beyond the biweight scale of the line through them,
+// and none of them before the last search.
+bool RobustNorth::lost_the_present(double t) const {
+  const std::size_t k = s_.lost_readings > 0 ? static_cast<std::size_t>(s_.lost_readings) : 0;
+  if (k == 0 || readings_.size() < k) return false;
+  const std::size_t n = readings_.size();
+  if (readings_[n - k].t <= last_search_) return false;
+  for (std::size_t i = n - k; i < n; ++i) {
+    const Reading& r = readings_[i];
+    if (std::abs(wrap_pi(r.azimuth - a_ - b_ * (r.t - t))) <= scale_) return false;
+  }
+  return true;
 }
 
 // The mode over azimuth for each drift candidate: residuals after removing the drift, binned,

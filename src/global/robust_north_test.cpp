@@ -3,6 +3,7 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <limits>
 #include <numbers>
@@ -55,6 +56,33 @@ TEST(RobustNorth, SporadicDisturbancesGetNoWeight) {
   EXPECT_GT(mean_sum / n - 20.0, 15.0);  // what averaging would give
   EXPECT_LT(worst, 3.0);
   EXPECT_LT(rn.sigma() / kDeg, 6.0);     // the scatter of the clean readings, not the bends
+}
+
+TEST(RobustNorth, SearchesAsSoonAsTheFitHasLostThePresent) {
+  // A minute of readings with no north at all (a field bent every which way: uniform over the
+  // circle, so the scale sits at its 90 deg clamp and the line is a least-squares guess), then a
+  // clean field at 160 deg from t = 62 s. The scheduled search is due at 80 s; the line, 100-180
+  // deg off, gives the new readings no weight, so without the rescue it stays off until then,
+  // and with it the search runs once lost_readings (12) of them are in, at t = 73 s.
+  for (const int lost : {0, 12}) {
+    RobustNorthSettings s;
+    s.lost_readings = lost;
+    RobustNorth rn(s);
+    std::mt19937 rng(7);
+    std::uniform_real_distribution<double> anywhere(-180.0, 180.0);
+    std::normal_distribution<double> noise(0.0, 2.0);
+    double worst = 0.0;
+    for (int k = 0; k < 80; ++k) {
+      rn.add_reading(k, (k < 62 ? anywhere(rng) : 160.0 + noise(rng)) * kDeg, 0.0);
+      if (k >= 73) worst = std::max(worst, std::abs(wrap_deg(*rn.azimuth(k) / kDeg - 160.0)));
+    }
+    if (lost == 0) {
+      EXPECT_GT(worst, 90.0);
+    } else {
+      EXPECT_LT(worst, 10.0);
+    }
+  }
+  EXPECT_EQ(RobustNorthSettings{}.lost_readings, 12);
 }
 
 TEST(RobustNorth, FollowsTheFramesDriftWithoutLag) {

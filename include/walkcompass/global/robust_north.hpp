@@ -57,6 +57,14 @@ struct RobustNorthSettings {
   /// (a line through a few seconds of readings is all slope noise).
   int min_drift_readings = 10;
   double max_drift = 0.2;         ///< rad/s, clamp of the fitted drift (iOS gyroscopes: 0.1)
+  /// readings: when this many newest readings in a row all lie beyond the fit's biweight scale
+  /// (no weight at all), the line has lost the present (a slope bent by a disturbance at the
+  /// window's end, extrapolated away from where the compass now agrees), and the search runs
+  /// anew, out of turn. Longer than a pass by a disturbance (seconds), shorter than the search
+  /// interval. Both users' sum of the 8 north-only medians: 31.6 / 53.2 without, 31.7 / 53.1 at
+  /// 5, 31.6 / 53.0 at 8 and 12 (p90s: ear dist 23.9 -> 17.0, pocket dist 27.0 -> 23.7 at 12);
+  /// docs/global.md "Robust window". 0 = only the scheduled searches.
+  int lost_readings = 12;
   double sigma_floor_deg = 3.0;   ///< deg, least 1-sigma reported
 };
 
@@ -93,6 +101,7 @@ class RobustNorth {
   };
   void search(double t, double drift_hint);
   void refit(double t, int iterations);
+  [[nodiscard]] bool lost_the_present(double t) const;
   double median_abs(std::size_t n);
   static constexpr double kMedianBinDeg = 0.25;  // deg, bins of the residuals' median
   static constexpr int kMedianBins = 160;        // up to 40 deg (then a selection)
