@@ -149,6 +149,16 @@ struct LocalDirectionSettings {
   /// from it, at least sigma_floor_deg (StepEvent::local_sigma_deg; docs/global.md)
   double sigma_per_spread = 1.56;
   double sigma_floor_deg = 5.0;  ///< deg
+  /// A stride whose forward signal (StepDirection::strength) is below this fraction of the
+  /// median of the walk's last 40 (same placement) gives no direction of its own: it neither
+  /// votes on the sign nor enters the median (kStepWeak), as a turning stride. Where the walker
+  /// slows to a stop and starts again (the ms-ilc surveyors at their waypoints) the strength
+  /// falls 5-40 times and the direction is noise; the sign then flipped for 5-8 steps. Chosen on
+  /// half of ms-ilc (B1 + F1, heading p90 with 0 / 0.15 / 0.25 / 0.35 / 0.5: 91.1 / 58.8 / 54.2 /
+  /// 52.6 / 51.1 deg: the knee), checked on the other half (68.5 / 65.1 / 62.9 / 59.5 / 58.0);
+  /// Inria with the placement given unchanged within 0.2 deg (docs/accuracy.md, "ms-ilc palm").
+  /// 0 = off
+  double min_relative_strength = 0.25;
   int turn_holdoff_steps = 0;  ///< steps after such a stride that give no estimate either (2 cost 1-2 deg on inria)
 };
 

@@ -21,6 +21,9 @@ enum StepFlags : std::uint32_t {
   /// the stride's two steps point apart (PlacementRule::max_step_disagreement_deg):
   /// not used in the median
   kStepStepsDisagree = 1u << 6,
+  /// the stride's forward signal is weak against the walk's (LocalDirectionSettings::
+  /// min_relative_strength): not used in the median, no sign vote
+  kStepWeak = 1u << 7,
 };
 
 /// One detected heel strike and the walking direction estimated for it.

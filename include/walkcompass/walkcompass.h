@@ -103,7 +103,8 @@ enum {
   WC_FLAG_IRREGULAR_GAIT = 1u << 3,  /**< step interval far from the recent cadence */
   WC_FLAG_TURNING = 1u << 4,         /**< turning too fast: the median of earlier steps */
   WC_FLAG_INCOMPLETE = 1u << 5,      /**< the stride around the strike is incomplete */
-  WC_FLAG_STEPS_DISAGREE = 1u << 6   /**< the stride's two steps point apart: not used */
+  WC_FLAG_STEPS_DISAGREE = 1u << 6,  /**< the stride's two steps point apart: not used */
+  WC_FLAG_WEAK = 1u << 7             /**< the stride's forward signal is weak: not used */
 };
 
 /** The main tunable constants. Always start from wc_settings_default(). */

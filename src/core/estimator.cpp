@@ -105,8 +105,9 @@ struct Estimator::Impl {
         axis_offsets_y(static_cast<std::size_t>(std::clamp(s.local.palm_axis_hold_steps, 1, 256))),
         axis_offsets_x(axis_offsets_y.capacity()),
         axis_pairs(axis_offsets_y.capacity()),
-        tilt_sensitivities(axis_offsets_y.capacity()) {
-    offset_scratch.reserve(axis_offsets_y.capacity());
+        tilt_sensitivities(axis_offsets_y.capacity()),
+        strengths(kStrengthSteps) {
+    offset_scratch.reserve(std::max(axis_offsets_y.capacity(), kStrengthSteps));
     if constexpr (!kMirrorHistory) window_scratch.reserve(buffer.capacity());
     same.reserve(kMaxHistorySteps);
     same_w.reserve(kMaxHistorySteps);
@@ -139,6 +140,11 @@ struct Estimator::Impl {
   RingBuffer<int> axis_pairs;
   std::vector<double> offset_scratch;  // their median (capacity reserved)
   RingBuffer<double> tilt_sensitivities;  // rad/rad, the last palm steps' (StepDirection)
+  // The last steps' StepDirection::strength (their rule's units) and their placement: the
+  // walk's typical forward signal (min_relative_strength).
+  static constexpr std::size_t kStrengthSteps = 40;
+  RingBuffer<double> strengths;
+  Placement strengths_placement = Placement::unknown;
   std::vector<Vec3> same;              // median filter scratch (capacity kMaxHistorySteps)
   std::vector<double> same_w;         // their strengths (capacity kMaxHistorySteps)
   std::vector<double> median_scratch;  // median_direction scratch (capacity kMaxHistorySteps)
@@ -180,6 +186,7 @@ struct Estimator::Impl {
     axis_offsets_x.clear();
     axis_pairs.clear();
     tilt_sensitivities.clear();
+    strengths.clear();
     last_turn_rate = 0.0;
     last_yaw_rate = 0.0;
     last_dropped_t = -1e300;
@@ -385,6 +392,10 @@ struct Estimator::Impl {
       dir.reset();
       e.flags |= kStepStepsDisagree;
     }
+    if (dir && settings.local.method != LdeMethod::paper && weak_stride(*dir, e.placement)) {
+      dir.reset();
+      e.flags |= kStepWeak;
+    }
     DoneStep d;
     d.index = p.index;
     if (dir && e.placement == Placement::palm) tilt_sensitivities.push_back(dir->tilt_sensitivity);
@@ -580,6 +591,23 @@ struct Estimator::Impl {
     const Vec3 m = (1.0 - w) * axis + w * best.axis;
     return m.norm() > 1e-9 ? Vec3(m.normalized()) : axis;
   }
+
+  // A stride whose forward signal is a small fraction of the walk's recent median (same
+  // placement: the rules' strengths have different units) carries no direction: the walker is
+  // slowing, stopping or starting. Every stride's strength enters the median, weak ones too, so
+  // that a walk that goes on more softly is followed after a while.
+  bool weak_stride(const StepDirection& dir, Placement where) {
+    const double f = settings.local.min_relative_strength;
+    if (!(f > 0.0)) return false;
+    if (where != strengths_placement) {
+      strengths.clear();
+      strengths_placement = where;
+    }
+    const bool weak = strengths.size() >= kMinStrengthSteps && dir.strength < f * median_of(strengths);
+    strengths.push_back(dir.strength);
+    return weak;
+  }
+  static constexpr std::size_t kMinStrengthSteps = 5;  // steps before any stride is judged weak
 
   // The median of a ring's values (0 when empty), in offset_scratch (capacity reserved).
   double median_of(const RingBuffer<double>& values) {

@@ -115,6 +115,45 @@ TEST_P(EstimatorSim, StraightWalkIsAccurate) {
 // Honest sigma (docs/global.md): every estimate carries a 1-sigma from the spread of the steps it
 // combines, at least the floor; noisier sensors give a larger one; the heading's sigma contains it;
 // and the stated sigma covers a sensible share of the actual errors (a 1-sigma, not a bound).
+TEST(EstimatorWeakStrides, TheStridesOfAStopGiveNoDirectionOfTheirOwn) {
+  // Walk, stand 3 s, walk on (palm): the strides that slow into the stop carry a fraction of
+  // the walk's forward signal (LocalDirectionSettings::min_relative_strength) and are flagged
+  // kStepWeak; the walk's accuracy is what it was without the rule, and with the rule off no
+  // stride is flagged.
+  sim::SimSettings sim_settings;
+  sim_settings.seed = 5;
+  sim_settings.placement = Placement::palm;
+  sim_settings.phone_pitch_deg = 30.0;
+  sim_settings.path = sim::parse_path("stand:1,walk:20,stand:3,walk:20,stand:1", 0.0);
+  const Trace trace = sim::simulate(sim_settings);
+  const auto run = [&](double min_relative_strength, int& weak) {
+    EstimatorSettings s;
+    s.placement.forced = Placement::palm;
+    s.local.min_relative_strength = min_relative_strength;
+    std::vector<double> err;
+    weak = 0;
+    for (const auto& e : run_estimator(trace, s)) {
+      if (e.flags & kStepWeak) {
+        ++weak;
+        EXPECT_NEAR(e.t, 22.5, 2.5) << "a weak stride away from the stop";
+      }
+      if (!e.local) continue;
+      const auto truth = eval::truth_at(trace.truth, e.t);
+      if (truth && truth->valid && truth->local)
+        err.push_back(eval::horizontal_angle_deg(*e.local, *truth->local, e.gravity_dir));
+    }
+    EXPECT_GT(err.size(), 50u);
+    return eval::median(err);
+  };
+  int weak_default = 0, weak_off = 0;
+  const double with = run(LocalDirectionSettings{}.min_relative_strength, weak_default);
+  const double without = run(0.0, weak_off);
+  EXPECT_GE(weak_default, 1);
+  EXPECT_EQ(weak_off, 0);
+  EXPECT_NEAR(with, without, 0.5);
+  EXPECT_LT(with, 3.0);
+}
+
 TEST(EstimatorSigma, LocalSigmaFollowsTheSpreadOfTheSteps) {
   auto run = [](double accel_noise, double& median_sigma, double& covered) {
     sim::SimSettings s;

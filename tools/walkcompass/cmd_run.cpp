@@ -31,7 +31,8 @@ void register_run(CLI::App& app) {
       "  impact            m/s^2, heel-strike peak height\n"
       "  flags             bit set: 1 warming up, 2 no gyroscope, 4 reset by a sensor gap,\n"
       "                    16 turning too fast (median of earlier steps), 32 stride incomplete,\n"
-      "                    64 the stride's two steps disagree (median of earlier steps)\n"
+      "                    64 the stride's two steps disagree (median of earlier steps),\n"
+      "                    128 the stride's forward signal is weak (median of earlier steps)\n"
       "  local_sigma_deg   deg, 1-sigma of local_* (spread of the steps it combines, >= 5)");
   struct Args {
     std::string trace;
