@@ -159,6 +159,10 @@ struct LocalDirectionSettings {
   /// Inria with the placement given unchanged within 0.2 deg (docs/accuracy.md, "ms-ilc palm").
   /// 0 = off
   double min_relative_strength = 0.25;
+  /// steps (1..256) whose strengths form that median (the same span as palm_axis_hold_steps),
+  /// and steps of the walk (same placement) before any stride is judged weak
+  int strength_steps = 40;
+  int min_strength_steps = 5;
   int turn_holdoff_steps = 0;  ///< steps after such a stride that give no estimate either (2 cost 1-2 deg on inria)
 };
 

@@ -106,8 +106,8 @@ struct Estimator::Impl {
         axis_offsets_x(axis_offsets_y.capacity()),
         axis_pairs(axis_offsets_y.capacity()),
         tilt_sensitivities(axis_offsets_y.capacity()),
-        strengths(kStrengthSteps) {
-    offset_scratch.reserve(std::max(axis_offsets_y.capacity(), kStrengthSteps));
+        strengths(static_cast<std::size_t>(std::clamp(s.local.strength_steps, 1, 256))) {
+    offset_scratch.reserve(std::max(axis_offsets_y.capacity(), strengths.capacity()));
     if constexpr (!kMirrorHistory) window_scratch.reserve(buffer.capacity());
     same.reserve(kMaxHistorySteps);
     same_w.reserve(kMaxHistorySteps);
@@ -140,9 +140,8 @@ struct Estimator::Impl {
   RingBuffer<int> axis_pairs;
   std::vector<double> offset_scratch;  // their median (capacity reserved)
   RingBuffer<double> tilt_sensitivities;  // rad/rad, the last palm steps' (StepDirection)
-  // The last steps' StepDirection::strength (their rule's units) and their placement: the
-  // walk's typical forward signal (min_relative_strength).
-  static constexpr std::size_t kStrengthSteps = 40;
+  // The last strength_steps steps' StepDirection::strength (their rule's units) and their
+  // placement: the walk's typical forward signal (min_relative_strength).
   RingBuffer<double> strengths;
   Placement strengths_placement = Placement::unknown;
   std::vector<Vec3> same;              // median filter scratch (capacity kMaxHistorySteps)
@@ -574,7 +573,9 @@ struct Estimator::Impl {
       // palm_axis_tilt_deg x their sensitivity to it. An offset within that is no evidence of a
       // phone held off square; where it spans the gate, no evidence can come (docs/accuracy.md,
       // "ms-ilc palm").
-      const double blur_deg = ls.palm_axis_tilt_deg * median_of(tilt_sensitivities);
+      // (A non-finite or negative palm_axis_tilt_deg counts as 0: the evidence test alone.)
+      const double tilt_deg = std::isfinite(ls.palm_axis_tilt_deg) ? std::max(ls.palm_axis_tilt_deg, 0.0) : 0.0;
+      const double blur_deg = tilt_deg * median_of(tilt_sensitivities);
       if (blur_deg < ls.palm_axis_gate_deg) {
         // Until the ring is full the evidence is too little (and the walk's first estimates are
         // still converging: waiting for half of it let a phone held 15 deg off through).
@@ -603,11 +604,11 @@ struct Estimator::Impl {
       strengths.clear();
       strengths_placement = where;
     }
-    const bool weak = strengths.size() >= kMinStrengthSteps && dir.strength < f * median_of(strengths);
+    const auto enough = static_cast<std::size_t>(std::max(settings.local.min_strength_steps, 1));
+    const bool weak = strengths.size() >= enough && dir.strength < f * median_of(strengths);
     strengths.push_back(dir.strength);
     return weak;
   }
-  static constexpr std::size_t kMinStrengthSteps = 5;  // steps before any stride is judged weak
 
   // The median of a ring's values (0 when empty), in offset_scratch (capacity reserved).
   double median_of(const RingBuffer<double>& values) {
