@@ -163,8 +163,8 @@ struct GlobalDirection::Impl {
   std::size_t fixes = 0, triplets = 0;
   std::vector<NorthMeasurement>* sink = nullptr;  // offline recording (record_measurements)
 
-  void record(double t, double z, double variance) {
-    if (sink) sink->push_back(NorthMeasurement{t, z, variance});
+  void record(double t, double z, double variance, double spread_ut = 0.0) {
+    if (sink) sink->push_back(NorthMeasurement{t, z, variance, spread_ut});
   }
 
   explicit Impl(const GlobalDirectionSettings& st)
@@ -276,7 +276,7 @@ struct GlobalDirection::Impl {
     }
 
     if (s.source != NorthSource::fusion) {  // recording for the smoother: ungated readings
-      record(t, z, s.compass_sigma * s.compass_sigma);
+      record(t, z, s.compass_sigma * s.compass_sigma, rms);
       return;
     }
     if (!kf.init) {

@@ -36,6 +36,7 @@ RobustNorth::RobustNorth(const RobustNorthSettings& settings)
   dt_.reserve(readings_.capacity());
   r_.reserve(readings_.capacity());
   abs_r_.reserve(readings_.capacity());
+  weight_.reserve(readings_.capacity());
   const int bins = std::max(8, static_cast<int>(std::lround(360.0 / std::max(s_.search_step_deg, 0.1))));
   bins_ = bins;
   // Biweight kernel 1 - rho(u) = (1 - u^2)^3 at whole-bin offsets -m..m, |u| < 1.
@@ -53,6 +54,7 @@ RobustNorth::RobustNorth(const RobustNorthSettings& settings)
 void RobustNorth::reset() {
   readings_.clear();
   sum_.setZero();
+  sum_sq_ = 0.0;
   t_sum_ = 0.0;
   count_ = 0;
   bucket_end_ = 0.0;
@@ -70,25 +72,37 @@ bool RobustNorth::update(double t, const Vec3& level, double drift_hint) {
     bucket_end_ = s_.bucket > 0.0 ? (std::floor(t / s_.bucket) + 1.0) * s_.bucket : t;
   }
   sum_ += level;
+  sum_sq_ += level.squaredNorm();
   t_sum_ += t;
   ++count_;
   if (t < bucket_end_ && s_.bucket > 0.0) return false;
   const double tm = t_sum_ / count_;
   const bool finite = sum_.allFinite() && std::isfinite(tm) && sum_.head<2>().squaredNorm() > 0.0;
   const double az = finite ? detail::atan2_fast(sum_.x(), sum_.y()) : 0.0;
+  // RMS deviation of the samples from their mean: mean squared norm - squared norm of the mean.
+  const Vec3 mean = sum_ / count_;
+  const double spread = std::sqrt(std::max(0.0, sum_sq_ / count_ - mean.squaredNorm()));
   sum_.setZero();
+  sum_sq_ = 0.0;
   t_sum_ = 0.0;
   count_ = 0;
   if (!finite) return false;
-  add_reading(tm, az, drift_hint);
+  add_reading(tm, az, drift_hint, spread);
   return true;
 }
 
-void RobustNorth::add_reading(double t, double azimuth_rad, double drift_hint) {
+double RobustNorth::spread_weight(double spread_ut) const noexcept {
+  if (!(s_.spread_scale_ut > 0.0)) return 1.0;
+  if (!(spread_ut > 0.0)) return 1.0;  // also NaN: no evidence either way
+  const double u = spread_ut / s_.spread_scale_ut;
+  return 1.0 / (1.0 + u * u);
+}
+
+void RobustNorth::add_reading(double t, double azimuth_rad, double drift_hint, double spread_ut) {
   if (!std::isfinite(t) || !std::isfinite(azimuth_rad)) return;
   if (!std::isfinite(drift_hint)) drift_hint = have_fit_ ? b_ : 0.0;
   if (readings_.full()) readings_.pop_front();
-  readings_.push_back(Reading{t, azimuth_rad});
+  readings_.push_back(Reading{t, azimuth_rad, spread_weight(spread_ut)});
   while (readings_.size() > 1 && readings_.front().t < t - s_.window) readings_.pop_front();
   int iterations = s_.iterations;
   if (!have_fit_ || t - last_search_ >= s_.search_interval) {
@@ -124,7 +138,8 @@ bool RobustNorth::lost_the_present(double t) const {
 }
 
 // The mode over azimuth for each drift candidate: residuals after removing the drift, binned,
-// convolved with the biweight kernel (the discretised biweight loss, to be maximised).
+// convolved with the biweight kernel (the discretised biweight loss, to be maximised), each
+// reading by its spread weight.
 void RobustNorth::search(double t, double drift_hint) {
   const int bins = bins_;
   const double w = kTwoPi / bins, inv_w = 1.0 / w;
@@ -158,7 +173,7 @@ void RobustNorth::search(double t, double drift_hint) {
           const double q = wrap_pi(r.azimuth - b * (r.t - t));
           const int bin = std::clamp(static_cast<int>((q + kPi) * inv_w), 0, bins - 1);
           double* at = sc + bin;  // the kernel's centre lands at bin + m
-          for (int d = 0; d < taps; ++d) at[d] += kernel_[static_cast<std::size_t>(d)];
+          for (int d = 0; d < taps; ++d) at[d] += r.weight * kernel_[static_cast<std::size_t>(d)];
         }
       // Fold the margins: index i + m holds bin i; below m and from bins + m they wrap around.
       for (int i = 0; i < m; ++i) {
@@ -177,18 +192,21 @@ void RobustNorth::search(double t, double drift_hint) {
 }
 
 // Iteratively reweighted least squares of residual = a + b (t_k - t) about the current (a_, b_),
-// biweight weights at the scale k x 1.4826 x MAD of the residuals.
+// biweight weights at the scale k x 1.4826 x MAD of the residuals, times each reading's spread
+// weight (the MAD itself counts every reading alike: the scale is the scatter's, not a vote).
 void RobustNorth::refit(double t, int iterations) {
   const std::size_t n = readings_.size();
   dt_.resize(n);
   r_.resize(n);
   abs_r_.resize(n);
+  weight_.resize(n);
   {
     std::size_t k = 0;
     const auto [first, second] = readings_.segments(0, n);
     for (const auto& part : {first, second})
       for (const Reading& rd : part) {
         dt_[k] = rd.t - t;
+        weight_[k] = rd.weight;
         r_[k] = wrap_pi(rd.azimuth - a_ - b_ * dt_[k]);
         abs_r_[k] = std::abs(r_[k]);
         ++k;
@@ -204,7 +222,7 @@ void RobustNorth::refit(double t, int iterations) {
     for (std::size_t k = 0; k < n; ++k) {
       const double r = r_[k], dt = dt_[k];
       const double v = std::max(0.0, 1.0 - r * r * inv_c2);  // biweight: (1 - u^2)^2, |u| < 1
-      const double wt = v * v;
+      const double wt = v * v * weight_[k];
       s0 += wt;
       s1 += wt * dt;
       s2 += wt * dt * dt;

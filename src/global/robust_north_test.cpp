@@ -133,6 +133,62 @@ TEST(RobustNorth, TheSearchLeavesAWrongModeWhenNorthMoves) {
   EXPECT_NEAR(wrap_deg(*rn.azimuth(109.0) / kDeg - 130.0), 0.0, 1.0);
 }
 
+TEST(RobustNorth, ReadingsOfAnUnsteadyFieldCountLess) {
+  // North at 0 deg; 4 of every 10 readings bent by +15 deg (within the biweight's scale, so
+  // that the loss keeps them and they pull the line) and taken from a field that changed within
+  // its second (spread 20 µT: the walker passing through a disturbance's gradient), the clean
+  // ones from a steady field (1 µT). Mean error of the fit over four minutes, deg.
+  auto mean_error = [](double spread_scale_ut) {
+    RobustNorthSettings s;
+    s.spread_scale_ut = spread_scale_ut;
+    RobustNorth rn(s);
+    std::mt19937 rng(11);
+    std::normal_distribution<double> noise(0.0, 2.0);
+    double sum = 0.0;
+    int n = 0;
+    for (int k = 0; k < 300; ++k) {
+      const bool bent = (k % 10) < 4;
+      rn.add_reading(k, (noise(rng) + (bent ? 15.0 : 0.0)) * kDeg, 0.0, bent ? 20.0 : 1.0);
+      if (k >= 60) {
+        sum += wrap_deg(*rn.azimuth(k) / kDeg);
+        ++n;
+      }
+    }
+    return sum / n;
+  };
+  EXPECT_GT(mean_error(0.0), 4.0);  // every reading alike: pulled by ~6 deg
+  EXPECT_LT(std::abs(mean_error(RobustNorthSettings{}.spread_scale_ut)), 1.5);
+  RobustNorth rn;
+  EXPECT_DOUBLE_EQ(rn.spread_weight(0.0), 1.0);
+  EXPECT_DOUBLE_EQ(rn.spread_weight(rn.settings().spread_scale_ut), 0.5);
+  EXPECT_DOUBLE_EQ(rn.spread_weight(std::numeric_limits<double>::quiet_NaN()), 1.0);
+}
+
+TEST(RobustNorth, TheSpreadIsTheFieldsChangeWithinTheBucket) {
+  // The same through update() at 50 Hz: in a bent second the samples swing by +-30 µT in x
+  // about their mean (spread 21 µT), in a clean second they are constant.
+  auto mean_error = [](double spread_scale_ut) {
+    RobustNorthSettings s;
+    s.spread_scale_ut = spread_scale_ut;
+    RobustNorth rn(s);
+    double sum = 0.0;
+    int n = 0;
+    for (int k = 0; k < 300 * 50; ++k) {
+      const double t = 0.02 * k + 0.001;
+      const bool bent = static_cast<int>(t) % 10 < 4;
+      Vec3 f = field(bent ? 15.0 : 0.0);
+      if (bent) f.x() += 30.0 * std::sin(2.0 * std::numbers::pi * t);
+      if (rn.update(t, f, 0.0) && t >= 60.0) {
+        sum += wrap_deg(*rn.azimuth(t) / kDeg);
+        ++n;
+      }
+    }
+    return sum / n;
+  };
+  EXPECT_GT(mean_error(0.0), 4.0);
+  EXPECT_LT(std::abs(mean_error(RobustNorthSettings{}.spread_scale_ut)), 1.5);
+}
+
 TEST(RobustNorth, BoundedMemoryAndAWindowOfReadings) {
   RobustNorth rn;
   for (int k = 0; k < 10000; ++k) rn.add_reading(k, 0.1 * std::sin(0.01 * k), 0.0);

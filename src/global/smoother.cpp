@@ -134,7 +134,8 @@ std::vector<std::optional<std::pair<double, double>>> centred_robust_north(
   for (std::size_t i = 0; i < times.size(); ++i) {
     while (r < readings.size() && readings[r].t <= times[i] + half) {
       if (readings[r].t >= last + settings.bucket - 1e-6) {  // one reading per bucket
-        fit.add_reading(readings[r].t, readings[r].azimuth_rad, fit.ready() ? fit.drift() : 0.0);
+        fit.add_reading(readings[r].t, readings[r].azimuth_rad, fit.ready() ? fit.drift() : 0.0,
+                        readings[r].field_spread_ut);
         last = readings[r].t;
       }
       ++r;

@@ -149,6 +149,13 @@ TEST(InriaNorthSources, TrackingAndRobustAgainstTheComplementaryAndTheTargets) {
     EXPECT_LE(north_only(by[src], Placement::palm, false).median, 3.0) << to_string(src);
     EXPECT_LE(north_only(by[src], Placement::pocket, false).median, 3.0) << to_string(src);
   }
+  // Issue 3's disturbance target in the pocket (median <= 5, p75 <= 10 deg), met since the
+  // readings of an unsteady field count less (RobustNorthSettings::spread_scale_ut; 5.2 / 10.6
+  // without, 4.9 / 9.7 with: docs/global.md "Session 10"). Narrowly: a change that loses it
+  // must say so.
+  const auto pocket_dist = north_only(by[NorthSource::robust], Placement::pocket, true);
+  EXPECT_LE(pocket_dist.median, 5.0);
+  EXPECT_LE(pocket_dist.p75, 10.0);
 }
 
 }  // namespace

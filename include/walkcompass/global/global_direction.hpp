@@ -127,6 +127,9 @@ struct NorthMeasurement {
   double t = 0.0;            ///< s
   double azimuth_rad = 0.0;  ///< rad, atan2(x, y) of north in the levelled frame
   double variance_rad2 = 0.0;
+  /// µT, RMS deviation of the levelled field over the reading's window from its mean (how
+  /// steady the field was; 0 where the source does not say: RobustNorthSettings::spread_scale_ut)
+  double field_spread_ut = 0.0;
 };
 
 /// What the estimator attaches to a step event.

@@ -65,6 +65,16 @@ struct RobustNorthSettings {
   /// 5, 31.6 / 53.0 at 8 and 12 (p90s: ear dist 23.9 -> 17.0, pocket dist 27.0 -> 23.7 at 12);
   /// docs/global.md "Robust window". 0 = only the scheduled searches.
   int lost_readings = 12;
+  /// µT: a reading counts by 1 / (1 + (spread / spread_scale_ut)^2), spread = the RMS deviation
+  /// of its bucket's levelled-field samples from their mean. Where the field is clean it is
+  /// steady in the levelled frame (a µT or two of noise and tilt error); walking through a
+  /// disturbance's gradient it changes within the second (the fusion source's quasi-static
+  /// test, as a weight). On the 48 Inria pocket, swing and ear walks, readings with a spread
+  /// above 8 µT were > 15 deg off 67-91% of the time, below it ~40% (dist) / 25% (nodist).
+  /// Both users' sum of the 8 north-only medians: 31.6 / 53.0 off, 30.8 / 50.3 at 4, 31.1 /
+  /// 50.9 at 6, 30.9 / 51.0 at 8, 30.9 / 51.6 at 10, 31.4 / 52.9 at 24; docs/global.md
+  /// "Session 10". 0 = every reading alike.
+  double spread_scale_ut = 8.0;
   double sigma_floor_deg = 3.0;   ///< deg, least 1-sigma reported
 };
 
@@ -91,13 +101,18 @@ class RobustNorth {
   [[nodiscard]] const RobustNorthSettings& settings() const noexcept { return s_; }
   void reset();
 
-  /// One reading (azimuth, rad) at time t, as update() forms them: for tests and offline use.
-  void add_reading(double t, double azimuth_rad, double drift_hint);
+  /// One reading (azimuth, rad) at time t, as update() forms them, with the spread (µT) of the
+  /// levelled field it was averaged from (RobustNorthSettings::spread_scale_ut; 0: full
+  /// weight): for tests and offline use.
+  void add_reading(double t, double azimuth_rad, double drift_hint, double spread_ut = 0.0);
+  /// The weight a reading of that spread (µT) gets, in (0, 1].
+  [[nodiscard]] double spread_weight(double spread_ut) const noexcept;
 
  private:
   struct Reading {
     double t = 0.0;
     double azimuth = 0.0;  // rad
+    double weight = 1.0;   // spread_weight of the bucket it came from
   };
   void search(double t, double drift_hint);
   void refit(double t, int iterations);
@@ -109,13 +124,15 @@ class RobustNorth {
   RobustNorthSettings s_;
   RingBuffer<Reading> readings_;
   // Scratch of the refit, reserved once (no allocation per reading): times from the fit's
-  // reference (s), residuals (rad) and their absolute values (reordered by the median).
-  std::vector<double> dt_, r_, abs_r_;
+  // reference (s), residuals (rad) and their absolute values (reordered by the median), the
+  // readings' weights.
+  std::vector<double> dt_, r_, abs_r_, weight_;
   std::array<std::uint16_t, kMedianBins + 1> median_counts_{};
   std::vector<double> kernel_;     // biweight kernel of the search, at bin offsets -m..m
   std::vector<double> scores_;     // scratch: the search's score per bin, m bins of margin
   int bins_ = 0;                   // azimuth bins of the search
   Vec3 sum_ = Vec3::Zero();        // µT, levelled field summed over the open bucket
+  double sum_sq_ = 0.0;            // µT^2, its squared norms summed (the bucket's spread)
   double t_sum_ = 0.0;             // s, sample times summed over it
   int count_ = 0;
   double bucket_end_ = 0.0;        // s
