@@ -83,6 +83,9 @@ set_tests_properties(cli.run_palm_turn_lead_range PROPERTIES LABELS cli
 add_test(NAME cli.run_palm_axis_tilt_range COMMAND ${WC} run ${SAMPLE} --palm-axis-tilt -1)
 set_tests_properties(cli.run_palm_axis_tilt_range PROPERTIES LABELS cli
   PASS_REGULAR_EXPRESSION "--palm-axis-tilt: Value -1 not in range 0[.0]* to 45")
+add_test(NAME cli.run_north_spread_range COMMAND ${WC} run ${SAMPLE} --north-spread 150)
+set_tests_properties(cli.run_north_spread_range PROPERTIES LABELS cli
+  PASS_REGULAR_EXPRESSION "--north-spread: Value 150 not in range 0[.0]* to 100")
 
 # walkcompass batch: one good trace, one with a malformed row and one without its header; the
 # good one's output is written (the same as `run`'s), the malformed row is counted (and fails the

@@ -51,7 +51,7 @@ extern "C" {
 #endif
 
 /** Version of this interface (bumped when a struct layout or a signature changes). */
-#define WC_API_VERSION 4
+#define WC_API_VERSION 5
 
 /** Result of every call that can fail. WC_OK is 0; every error is negative. */
 typedef enum wc_status {
@@ -143,6 +143,12 @@ typedef struct wc_settings {
    * it is no evidence of a phone held off square, and the screen-axis prior takes the axis (15;
    * 0 = the walk's evidence test alone). Since WC_API_VERSION 4. */
   double palm_axis_tilt_deg;
+  /** µT, 0..100: with WC_NORTH_ROBUST, a 1 s compass reading counts by 1 / (1 + (spread /
+   * this)^2), spread = the RMS change of the levelled field within it (walking past steel
+   * changes the field within the second; a clean field is steady) (8; 0 = every reading alike,
+   * e.g. for a phone loose in a bag, whose own motion looks like an unsteady field).
+   * Since WC_API_VERSION 5. */
+  double north_spread_scale_ut;
 } wc_settings;
 
 /** One detected heel strike and the walking direction estimated for it. */

@@ -96,9 +96,14 @@ bool to_estimator_settings(const wc_settings& c, EstimatorSettings& s, std::stri
     why = "settings.palm_axis_tilt_deg must be in [0, 45] deg";
     return false;
   }
+  if (!in_range(c.north_spread_scale_ut, 0.0, 100.0)) {
+    why = "settings.north_spread_scale_ut must be in [0, 100] uT";
+    return false;
+  }
   s.local.palm_turn_lead = c.palm_turn_lead_s;
   s.local.palm_axis_tilt_deg = c.palm_axis_tilt_deg;
   s.global.palm_complementary = c.palm_complementary_north == 1;
+  s.global.robust.spread_scale_ut = c.north_spread_scale_ut;
   if (c.has_site != 0 && c.has_site != 1) { why = "settings.has_site must be 0 or 1"; return false; }
   if (c.has_site == 1) {
     if (!in_range(c.site_lat_deg, -90.0, 90.0)) {

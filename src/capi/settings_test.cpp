@@ -32,12 +32,14 @@ TEST(CapiSettings, EveryFieldIsMapped) {
   c.palm_turn_lead_s = 0.0;
   c.palm_complementary_north = 0;
   c.palm_axis_tilt_deg = 4.0;
+  c.north_spread_scale_ut = 0.0;
   EstimatorSettings s;
   std::string why;
   ASSERT_TRUE(to_estimator_settings(c, s, why)) << why;
   EXPECT_EQ(s.local.palm_turn_lead, 0.0);
   EXPECT_FALSE(s.global.palm_complementary);
   EXPECT_EQ(s.local.palm_axis_tilt_deg, 4.0);
+  EXPECT_EQ(s.global.robust.spread_scale_ut, 0.0);
   EXPECT_EQ(s.placement.forced, Placement::swing);
   EXPECT_EQ(s.local.method, LdeMethod::paper);
   EXPECT_EQ(s.history, 7.0);
@@ -68,6 +70,7 @@ TEST(CapiSettings, DefaultsMapToTheDefaults) {
   EXPECT_EQ(s.local.palm_turn_lead, d.local.palm_turn_lead);
   EXPECT_EQ(s.global.palm_complementary, d.global.palm_complementary);
   EXPECT_EQ(s.local.palm_axis_tilt_deg, d.local.palm_axis_tilt_deg);
+  EXPECT_EQ(s.global.robust.spread_scale_ut, d.global.robust.spread_scale_ut);
 }
 
 TEST(CapiSettings, NorthSourceAndSite) {
@@ -147,6 +150,12 @@ TEST(CapiSettings, ABadFieldIsNamed) {
     c.palm_axis_tilt_deg = bad;
     EXPECT_FALSE(to_estimator_settings(c, s, why)) << bad;
     EXPECT_NE(why.find("settings.palm_axis_tilt_deg"), std::string::npos) << why;
+  }
+  for (const double bad : {-1.0, 101.0, std::numeric_limits<double>::quiet_NaN()}) {
+    wc_settings_default(&c);
+    c.north_spread_scale_ut = bad;
+    EXPECT_FALSE(to_estimator_settings(c, s, why)) << bad;
+    EXPECT_NE(why.find("settings.north_spread_scale_ut"), std::string::npos) << why;
   }
 }
 

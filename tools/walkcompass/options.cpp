@@ -66,6 +66,14 @@ void add_estimator_options(CLI::App& cmd, EstimatorOptions& o) {
                  "(beyond the paper; 0 = the paper's IMT alone; docs/global.md)")
       ->check(CLI::NonNegativeNumber)
       ->capture_default_str();
+  cmd.add_option("--north-spread", o.north_spread_ut,
+                 "uT; with --north robust: a 1 s compass reading counts by\n"
+                 "1 / (1 + (spread / this)^2), spread = how much the field (in the levelled\n"
+                 "frame) changed within that second: walking past steel changes it, a clean\n"
+                 "field is steady (docs/global.md, \"Session 10\"). 0 = every reading alike\n"
+                 "(e.g. a phone loose in a bag, whose own motion looks like an unsteady field)")
+      ->check(CLI::Range(0.0, 100.0))
+      ->capture_default_str();
   cmd.add_flag("--smooth", o.smooth,
                "offline: north from the readings before AND after each step (robust: the\n"
                "window fit centred on the step instead of ending at it; other sources: a\n"
@@ -120,6 +128,7 @@ EstimatorSettings make_settings(const EstimatorOptions& o, const TraceMeta& meta
   EstimatorSettings s;
   if (auto src = north_source_from_string(o.north)) s.global.source = *src;
   s.global.imt_clean_field_ut = o.imt_clean_field_ut;
+  s.global.robust.spread_scale_ut = o.north_spread_ut;
   TraceMeta site = meta;
   if (o.lat_deg || o.lon_deg) {
     if (!o.lat_deg || !o.lon_deg) throw std::runtime_error("--lat and --lon go together");

@@ -23,6 +23,7 @@ struct EstimatorOptions {
   /// Offline: north smoothed forward and backward over the whole recording (reads it whole).
   bool smooth = false;
   double imt_clean_field_ut = 2.0;  ///< µT, IMT's clean-field rule (0: the paper's IMT alone)
+  double north_spread_ut = RobustNorthSettings{}.spread_scale_ut;  ///< µT (0: readings alike)
   std::optional<double> lat_deg, lon_deg, alt_km;
   std::string date;  ///< decimal year or YYYY-MM-DD; empty: meta.json's
 };
