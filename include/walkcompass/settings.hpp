@@ -114,7 +114,9 @@ struct LocalDirectionSettings {
   /// (palm_axis_turn_rate); the sign stays the estimate's (docs/accuracy.md, "Palm screen-axis
   /// prior"). Inria palm 12.7 -> 11.8 deg, straight rows 9.2 -> 7.2 deg.
   double palm_axis_prior = 1.0;
-  double palm_axis_gate_deg = 40.0;  ///< deg, beyond this from every screen axis: no pull
+  /// deg, beyond this from the walk's screen axis: no pull (unless palm_axis_tilt_deg x the
+  /// sensitivity spans it: then the estimates cannot resolve even this)
+  double palm_axis_gate_deg = 40.0;
   /// rad/s: the pull fades linearly to 0 at this turn rate of the stride about the vertical;
   /// 0 = no fading. Off since palm_turn_lead models why the axis and the walk part in a turn
   /// (with the lead, fading at 0.5 rad/s: Inria palm 8.8 / 6.7 deg on Guillaume / Thibaud, without
@@ -139,11 +141,13 @@ struct LocalDirectionSettings {
   /// palm_axis_hold_steps). So the walk's offset from the screen axis says "held off square"
   /// only beyond max(palm_axis_hold_deg, this x sensitivity), and where this x sensitivity
   /// reaches palm_axis_gate_deg the estimate cannot resolve the axis at all: the pull applies
-  /// without waiting for the evidence. 15: twice the ~7 deg that the ms-ilc phones' vertical is
-  /// off (shifting their x acceleration by 1.0-1.3 m/s^2 brings their estimates onto the walk);
-  /// ms-ilc heading 25.0 -> 14.6 deg, Inria palm 7.6 -> 7.7. The price: a phone that bounces so
-  /// and is held 15 deg off square is taken for square. 0 = the evidence test alone
-  /// (docs/accuracy.md, "ms-ilc palm")
+  /// without waiting for the evidence, with no gate, to the portrait axis (the estimates cannot
+  /// tell the pairs apart either; session 10). 15: twice the ~7 deg that the ms-ilc phones'
+  /// vertical is off (shifting their x acceleration by 1.0-1.3 m/s^2 brings their estimates
+  /// onto the walk); ms-ilc heading 25.0 -> 14.6 deg (session 9), -> 11.3 (no gate, portrait),
+  /// Inria palm 7.6 -> 7.7. The price: a phone that bounces so and is held 15 deg off square is
+  /// taken for square, and one that bounces more and is held landscape for portrait. 0 = the
+  /// evidence test alone (docs/accuracy.md, "ms-ilc palm")
   double palm_axis_tilt_deg = 15.0;
   /// 1-sigma of an estimate = sigma_per_spread x the median angle (deg) of the filtered steps
   /// from it, at least sigma_floor_deg (StepEvent::local_sigma_deg; docs/global.md)

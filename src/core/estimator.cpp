@@ -563,20 +563,24 @@ struct Estimator::Impl {
     axis_pairs.push_back(!pairs[1].level || (pairs[0].level && pairs[0].dot >= pairs[1].dot) ? 0 : 1);
     int landscape = 0;
     for (const int v : axis_pairs) landscape += v;
+    // What the estimates cannot resolve: an error of the vertical turns them by up to
+    // palm_axis_tilt_deg x their sensitivity to it (docs/accuracy.md, "ms-ilc palm").
+    // (A non-finite or negative palm_axis_tilt_deg counts as 0: the evidence test alone.)
+    const double tilt_deg = std::isfinite(ls.palm_axis_tilt_deg) ? std::max(ls.palm_axis_tilt_deg, 0.0) : 0.0;
+    const double blur_deg = tilt_deg * median_of(tilt_sensitivities);
+    const bool unresolved = blur_deg >= ls.palm_axis_gate_deg;
+    // Where the blur spans the gate the estimates cannot tell the pairs apart either (an
+    // estimate 50 deg off +y is nearer +-x): portrait, how a phone is held to walk with it.
     const bool held_landscape =
-        !pairs[0].level || (pairs[1].level && axis_pairs.full() && 2 * landscape > static_cast<int>(axis_pairs.size()));
+        !pairs[0].level || (!unresolved && pairs[1].level && axis_pairs.full() &&
+                            2 * landscape > static_cast<int>(axis_pairs.size()));
     const Pair& best = pairs[held_landscape ? 1 : 0];
     if (ls.palm_axis_hold_deg < ls.palm_axis_gate_deg) {
       axis_offsets_y.push_back(pairs[0].off_deg);
       axis_offsets_x.push_back(pairs[1].off_deg);
-      // What the estimates cannot resolve: an error of the vertical turns them by up to
-      // palm_axis_tilt_deg x their sensitivity to it. An offset within that is no evidence of a
-      // phone held off square; where it spans the gate, no evidence can come (docs/accuracy.md,
-      // "ms-ilc palm").
-      // (A non-finite or negative palm_axis_tilt_deg counts as 0: the evidence test alone.)
-      const double tilt_deg = std::isfinite(ls.palm_axis_tilt_deg) ? std::max(ls.palm_axis_tilt_deg, 0.0) : 0.0;
-      const double blur_deg = tilt_deg * median_of(tilt_sensitivities);
-      if (blur_deg < ls.palm_axis_gate_deg) {
+      // An offset within the blur is no evidence of a phone held off square; where the blur
+      // spans the gate, no evidence can come.
+      if (!unresolved) {
         // Until the ring is full the evidence is too little (and the walk's first estimates are
         // still converging: waiting for half of it let a phone held 15 deg off through).
         const RingBuffer<double>& offsets = held_landscape ? axis_offsets_x : axis_offsets_y;
@@ -584,7 +588,11 @@ struct Estimator::Impl {
         if (std::abs(median_of(offsets)) > std::max(ls.palm_axis_hold_deg, blur_deg)) return axis;
       }
     }
-    if (best.dot < std::cos(ls.palm_axis_gate_deg * kPi / 180.0)) return axis;
+    // Beyond the gate an estimate is not taken for the axis's, unless the blur spans the gate
+    // too: then an estimate 40-60 deg off is what a square phone's estimates look like (ms-ilc:
+    // a fifth of the events, heading 30 deg off with them), and the walk's pair axis on the
+    // estimate's side takes it (session 10, docs/accuracy.md "ms-ilc palm").
+    if (!unresolved && best.dot < std::cos(ls.palm_axis_gate_deg * kPi / 180.0)) return axis;
     double w = ls.palm_axis_prior;
     if (ls.palm_axis_turn_rate > 0.0)
       w *= std::clamp(1.0 - last_turn_rate / ls.palm_axis_turn_rate, 0.0, 1.0);

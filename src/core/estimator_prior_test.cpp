@@ -96,7 +96,7 @@ TEST(PalmAxisPrior, LeavesAPhoneHeldOffSquareToItsEstimate) {
 // forward surge), as the ms-ilc surveyors' phones do: there the direction rule is ~2 times as
 // sensitive to an error of the vertical as the direction itself (StepDirection::tilt_sensitivity),
 // and an accelerometer bias of 1 m/s^2 across the phone (6 deg of tilt) turns it ~20 deg.
-Trace bouncing_palm_walk(double yaw_deg, double accel_bias_x) {
+Trace bouncing_palm_walk(double yaw_deg, double accel_bias_x, double forward_mps = 0.05) {
   sim::SimSettings s;
   s.seed = 5;
   s.placement = Placement::palm;
@@ -105,7 +105,7 @@ Trace bouncing_palm_walk(double yaw_deg, double accel_bias_x) {
   s.duration_s = 60.0;
   s.palm_transmission = 1.0;
   s.bounce_amplitude_m = 0.03;
-  s.forward_velocity_amplitude_mps = 0.05;
+  s.forward_velocity_amplitude_mps = forward_mps;
   s.accel_bias_mps2 = Vec3(accel_bias_x, 0.0, 0.0);
   return sim::simulate(s);
 }
@@ -125,6 +125,38 @@ TEST(PalmAxisPrior, PullsABouncingPhoneWhoseEstimateTheVerticalsErrorTurned) {
   // sensitivity is beyond their offset) and takes the screen axis.
   EXPECT_LT(by_default.from_y_deg, 1.0);
   EXPECT_LT(by_default.error_deg, 6.0);
+}
+
+// With a weaker forward surge (2 cm/s) the rule's sensitivity to the vertical's error is so large
+// that palm_axis_tilt_deg x it spans the 40 deg gate.
+Trace very_bouncing_palm_walk(double yaw_deg, double accel_bias_x) {
+  return bouncing_palm_walk(yaw_deg, accel_bias_x, 0.02);
+}
+
+TEST(PalmAxisPrior, BeyondTheGateTooWhereTheBlurSpansIt) {
+  // Held square, a bias of 2.5 m/s^2 across the phone: the estimate alone sits ~60 deg off +y,
+  // beyond the 40 deg gate and nearer +-x than +-y. An offset that large is still what a square
+  // phone's estimates look like here, so the default takes the portrait axis (ms-ilc: a fifth of
+  // the events sat 20-60 deg off +y). Before session 10 the gate left it (and a pair chosen by
+  // the estimates would have been landscape, 90 deg off).
+  const Trace trace = very_bouncing_palm_walk(0.0, -2.5);
+  const Result free = run(trace, palm_settings(0.0));
+  const Result by_default = run(trace, palm_settings(1.0));
+  EXPECT_GT(free.from_y_deg, 50.0);
+  EXPECT_LT(by_default.from_y_deg, 1.0);
+  EXPECT_LT(by_default.error_deg, 10.0);
+}
+
+TEST(PalmAxisPrior, AVeryBouncingPhoneHeldLandscapeIsTakenForPortrait) {
+  // The price: the same walk with an exact vertical, the phone held landscape (+x forward). Its
+  // estimates are right, but they cannot tell the pairs apart, and the default takes portrait.
+  const Trace trace = very_bouncing_palm_walk(90.0, 0.0);
+  EstimatorSettings evidence_only = palm_settings(1.0);
+  evidence_only.local.palm_axis_tilt_deg = 0.0;
+  const Result free = run(trace, palm_settings(0.0));
+  EXPECT_LT(free.error_deg, 10.0);
+  EXPECT_LT(run(trace, evidence_only).error_deg, 10.0);
+  EXPECT_NEAR(run(trace, palm_settings(1.0)).error_deg, 90.0, 10.0);
 }
 
 TEST(PalmAxisPrior, ABouncingPhoneHeldOffSquareIsPulledToo) {

@@ -173,7 +173,8 @@ TEST(InriaLocalDirection, PalmMedianAndStraightRows) {
 // as sensitive to an error of the vertical as the direction itself (Inria 0.3-1.1) and its
 // estimates sit ~20 deg off the phone's y axis. docs/accuracy.md "ms-ilc palm": the screen-axis
 // prior now sees that such an offset is no evidence of a phone held off square (25.0 -> 14.6 deg
-// median).
+// median), and since session 10 that where it cannot be resolved the gate and the choice of the
+// landscape pair cannot be either (14.2 / 31.3 / 60.5 -> 11.3 / 22.2 / 41.3).
 TEST(MsIlcPalm, ThePriorTakesTheScreenAxisWhereTheEstimatesCannotResolveIt) {
   WALKCOMPASS_REQUIRE_CORPUS("ms-ilc");
   std::vector<double> with, without;
@@ -192,10 +193,12 @@ TEST(MsIlcPalm, ThePriorTakesTheScreenAxisWhereTheEstimatesCannotResolveIt) {
   const auto a = eval::heading_stats(with), b = eval::heading_stats(without);
   RecordProperty("heading_median", std::to_string(a.median));
   RecordProperty("heading_median_evidence_only", std::to_string(b.median));
-  EXPECT_LT(a.median, 17.0);
+  EXPECT_LT(a.median, 13.0);
   EXPECT_LT(a.median, b.median - 7.0);
   EXPECT_LT(a.p75, b.p75);
-  EXPECT_LT(a.p90, b.p90 + 3.0);
+  EXPECT_LT(a.p75, 25.0);
+  EXPECT_LT(a.p90, b.p90);
+  EXPECT_LT(a.p90, 50.0);
 }
 
 }  // namespace
