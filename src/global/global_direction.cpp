@@ -16,16 +16,11 @@
 namespace walkcompass {
 namespace {
 
+using detail::wrap_pi;
+
 constexpr double kPi = std::numbers::pi;
 constexpr double kDeg = kPi / 180.0;
 
-double wrap_pi(double a) {
-  // Nearly always already in range, where fmod would return a + pi unchanged: skip the call.
-  if (const double x = a + kPi; x >= 0.0 && x < 2.0 * kPi) return x - kPi;
-  a = std::fmod(a + kPi, 2.0 * kPi);
-  if (a < 0.0) a += 2.0 * kPi;
-  return a - kPi;
-}
 double wrap_360(double d) {
   d = std::fmod(d, 360.0);
   return d < 0.0 ? d + 360.0 : d;

@@ -6,16 +6,14 @@
 #include <limits>
 #include <numbers>
 
+#include "util/fast_math.hpp"
+
 namespace walkcompass::imt {
 namespace {
 
-constexpr double kDeg = std::numbers::pi / 180.0;
+using detail::wrap_pi;
 
-double wrap_pi(double a) {
-  a = std::fmod(a + std::numbers::pi, 2.0 * std::numbers::pi);
-  if (a < 0.0) a += 2.0 * std::numbers::pi;
-  return a - std::numbers::pi;
-}
+constexpr double kDeg = std::numbers::pi / 180.0;
 
 struct Sweep {
   std::vector<double> tight;

@@ -10,21 +10,11 @@
 namespace walkcompass {
 namespace {
 
+using detail::wrap_pi;
+
 constexpr double kPi = std::numbers::pi;
 constexpr double kTwoPi = 2.0 * kPi;
 constexpr double kDeg = kPi / 180.0;
-
-// a in [-pi, pi). Residuals here are within a few turns of 0 (drift x window <= 12 rad): no
-// fmod but for anything further.
-double wrap_pi(double a) {
-  if (!(std::abs(a) < 64.0)) {
-    a = std::fmod(a + kPi, kTwoPi);
-    return (a < 0.0 ? a + kTwoPi : a) - kPi;
-  }
-  while (a >= kPi) a -= kTwoPi;
-  while (a < -kPi) a += kTwoPi;
-  return a;
-}
 
 }  // namespace
 

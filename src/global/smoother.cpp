@@ -7,16 +7,14 @@
 #include <cmath>
 #include <numbers>
 
+#include "util/fast_math.hpp"
+
 namespace walkcompass {
 namespace {
 
-constexpr double kPi = std::numbers::pi;
+using detail::wrap_pi;
 
-double wrap_pi(double a) {
-  a = std::fmod(a + kPi, 2.0 * kPi);
-  if (a < 0.0) a += 2.0 * kPi;
-  return a - kPi;
-}
+constexpr double kPi = std::numbers::pi;
 
 using Mat2 = Eigen::Matrix2d;
 using Vec2 = Eigen::Vector2d;

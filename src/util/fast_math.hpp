@@ -3,8 +3,19 @@
 #pragma once
 
 #include <cmath>
+#include <numbers>
 
 namespace walkcompass::detail {
+
+/// a (rad) wrapped to [-pi, pi). Nearly always already in range (a residual, an innovation),
+/// where fmod would return a + pi unchanged: the call is skipped there.
+inline double wrap_pi(double a) {
+  constexpr double kPi = std::numbers::pi;
+  if (const double x = a + kPi; x >= 0.0 && x < 2.0 * kPi) return x - kPi;
+  a = std::fmod(a + kPi, 2.0 * kPi);
+  if (a < 0.0) a += 2.0 * kPi;
+  return a - kPi;
+}
 
 /// 1 - exp(-x), the gain of a one-pole low-pass over a step x = dt / tau (or 2 pi fc dt). For the
 /// x of one sample (0 <= x < 0.3: e.g. a 4 Hz low-pass at 100 Hz is 0.25) its Taylor series to

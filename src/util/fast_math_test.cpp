@@ -4,6 +4,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <numbers>
 #include <cstdint>
 #include <string>
 
@@ -51,6 +52,18 @@ TEST(FastMath, Atan2FastMatchesStdAtan2) {
     for (double x : {0.0, -0.0, 1.0, -1.0}) EXPECT_EQ(detail::atan2_fast(y, x), std::atan2(y, x));
   EXPECT_EQ(detail::atan2_fast(1.0, INFINITY), std::atan2(1.0, INFINITY));
   EXPECT_TRUE(std::isnan(detail::atan2_fast(NAN, 1.0)));
+}
+
+TEST(WrapPi, IntoMinusPiToPiWhateverTheTurn) {
+  constexpr double kPi = std::numbers::pi;
+  for (double a : {0.0, 1.0, -1.0, 3.0, -3.0, kPi - 1e-12, -kPi, 4.0, -4.0, 10.0, -10.0, 1e6, -1e6}) {
+    const double w = detail::wrap_pi(a);
+    EXPECT_GE(w, -kPi) << a;
+    EXPECT_LT(w, kPi) << a;
+    EXPECT_NEAR(std::remainder(w - a, 2.0 * kPi), 0.0, 1e-9) << a;  // the same angle
+  }
+  EXPECT_NEAR(detail::wrap_pi(0.5), 0.5, 1e-15);  // in range: unchanged but for rounding
+  EXPECT_TRUE(std::isnan(detail::wrap_pi(NAN)));
 }
 
 }  // namespace
