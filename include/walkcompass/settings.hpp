@@ -197,11 +197,7 @@ struct EstimatorSettings {
   PlacementSettings placement;
   /// Global heading (paper section 4.3). The default north source is the robust window fit:
   /// on the corpus its north was the most accurate (docs/global.md, "Robust window").
-  GlobalDirectionSettings global = [] {
-    GlobalDirectionSettings g;
-    g.source = NorthSource::robust;
-    return g;
-  }();
+  GlobalDirectionSettings global;
   double history = 5.0;      ///< s, samples kept for the step windows (bounds the memory)
   double gap_reset = 1.0;    ///< s, a gap longer than this in any sensor resets the state
 };

@@ -23,16 +23,23 @@ bool to_placement(std::int32_t v, Placement& out) noexcept {
 
 bool finite_positive(double v) { return std::isfinite(v) && v > 0.0; }
 
+// The C API's codes are those of the table of north sources (global/north_source.hpp).
+constexpr bool c_code_is(NorthSource s, std::int32_t code) {
+  for (const auto& n : kNorthSourceNames)
+    if (n.source == s) return n.c_code == code;
+  return false;
+}
+static_assert(c_code_is(NorthSource::robust, WC_NORTH_ROBUST) &&
+              c_code_is(NorthSource::tracking, WC_NORTH_TRACKING) &&
+              c_code_is(NorthSource::complementary, WC_NORTH_COMPLEMENTARY) &&
+              c_code_is(NorthSource::fusion, WC_NORTH_FUSION) &&
+              c_code_is(NorthSource::imt, WC_NORTH_IMT) &&
+              c_code_is(NorthSource::compass, WC_NORTH_COMPASS));
+
 bool to_north_source(std::int32_t v, NorthSource& out) noexcept {
-  switch (v) {
-    case WC_NORTH_ROBUST: out = NorthSource::robust; return true;
-    case WC_NORTH_TRACKING: out = NorthSource::tracking; return true;
-    case WC_NORTH_COMPLEMENTARY: out = NorthSource::complementary; return true;
-    case WC_NORTH_FUSION: out = NorthSource::fusion; return true;
-    case WC_NORTH_IMT: out = NorthSource::imt; return true;
-    case WC_NORTH_COMPASS: out = NorthSource::compass; return true;
-    default: return false;
-  }
+  const auto s = north_source_from_c_code(v);
+  if (s) out = *s;
+  return s.has_value();
 }
 
 bool in_range(double v, double lo, double hi) { return v >= lo && v <= hi; }  // false for NaN

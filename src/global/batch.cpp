@@ -105,9 +105,9 @@ std::vector<std::optional<GlobalHeading>> smoothed_headings_for(
   std::vector<NorthMeasurement> readings;
   auto out = forward_run(trace, events, settings, attitude, &frames, &readings);
   const double decl = settings.have_declination ? settings.declination_deg : 0.0;
-  // North at each frame: the robust source's fit centred on the event (it beat the
-  // Rauch-Tung-Striebel pass over the same readings on every Inria row's median but two:
-  // docs/global.md, "Smoothing"); every other source's readings through the RTS smoother.
+  // North at each frame: the robust source's fit centred on the event (the better of the two
+  // on the corpus: docs/global.md, "Smoothing"); every other source's readings through the
+  // Rauch-Tung-Striebel smoother.
   // Frames come in event-time order (the forward run handles events so).
   std::vector<std::optional<std::pair<double, double>>> norths(frames.size());
   if (settings.source == NorthSource::robust) {

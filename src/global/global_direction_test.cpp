@@ -110,9 +110,8 @@ TEST(GlobalDirection, AdaptiveReferenceConvergesToABuildingFieldBelowTheWmm) {
   Synthetic s;
   s.disturbance = false;
   s.field = 41.0;  // the building: 7 µT below the WMM
-  GlobalDirectionSettings st;
-  st.reference_field_ut = 48.0;
-  st.reference_dip_deg = 60.0;
+  const GlobalDirectionSettings st{
+      .source = NorthSource::fusion, .reference_field_ut = 48.0, .reference_dip_deg = 60.0};
   GlobalDirection gd(st);
   feed(gd, s, 0.0, 30.0);
   EXPECT_NEAR(gd.reference_field_ut(), 41.0, 0.5);
@@ -127,9 +126,8 @@ TEST(GlobalDirection, AdaptiveReferenceConvergesToABuildingFieldBelowTheWmm) {
 TEST(GlobalDirection, FusionLearnsTheFramesYawDrift) {
   // The levelled frame drifts at 0.5 deg/s (unobserved gyro yaw bias): north's azimuth in it
   // moves; the fusion tracks it and carries it through a gap in the compass.
-  GlobalDirectionSettings st;
-  st.reference_field_ut = 48.0;
-  st.reference_dip_deg = 60.0;
+  const GlobalDirectionSettings st{
+      .source = NorthSource::fusion, .reference_field_ut = 48.0, .reference_dip_deg = 60.0};
   GlobalDirection gd(st);
   for (double t = 0.0; t < 60.0; t += 0.02) {
     gd.update_magnetometer(t, earth(20.0 + 0.5 * t), Quat::Identity());
@@ -203,18 +201,23 @@ TEST(GlobalDirection, ThePalmTakesTheComplementarysNorthBesideTheRobustFit) {
   }
 }
 
-TEST(GlobalDirection, RobustIsTheDefaultNorthOfTheEstimator) {
+TEST(GlobalDirection, RobustIsTheOneDefaultNorth) {
+  EXPECT_EQ(GlobalDirectionSettings{}.source, NorthSource::robust);
   EXPECT_EQ(EstimatorSettings{}.global.source, NorthSource::robust);
+  EXPECT_EQ(GlobalDirection{}.settings().source, NorthSource::robust);
 }
 
 TEST(GlobalDirection, NoHeadingWithoutMagnetometerAndSourceNames) {
   GlobalDirection gd;
   EXPECT_FALSE(gd.heading(1.0, Vec3::UnitY(), Quat::Identity()).has_value());
-  for (NorthSource n : {NorthSource::compass, NorthSource::complementary, NorthSource::fusion,
-                        NorthSource::imt, NorthSource::tracking}) {
-    EXPECT_EQ(north_source_from_string(to_string(n)), n);
+  for (const auto& n : kNorthSourceNames) {
+    GlobalDirection other(GlobalDirectionSettings{.source = n.source});
+    other.update_magnetometer(0.0, Vec3(10.0, 20.0, -40.0), Quat::Identity());
+    const auto h = other.heading(0.0, Vec3::UnitY(), Quat::Identity());
+    if (h) {
+      EXPECT_EQ(h->source, n.source);  // the sources that know north at once say so
+    }
   }
-  EXPECT_FALSE(north_source_from_string("gps").has_value());
 }
 
 // North-only error (true local direction with the event's north) at the events that had a

@@ -58,7 +58,11 @@ void add_estimator_options(CLI::App& cmd, EstimatorOptions& o) {
                  "tau 10 s), fusion (Kalman filter with gated, adaptive compass updates), imt\n"
                  "(Iterative Magnetic Triangulation, paper section 4.3), compass (raw\n"
                  "tilt-compensated magnetometer). docs/global.md compares them")
-      ->check(CLI::IsMember({"robust", "tracking", "complementary", "fusion", "imt", "compass"}))
+      ->check(CLI::IsMember([] {
+        std::vector<std::string> names;
+        for (const auto& n : kNorthSourceNames) names.emplace_back(n.name);
+        return names;
+      }()))
       ->capture_default_str();
   cmd.add_option("--imt-clean-field", o.imt_clean_field_ut,
                  "uT; with --north imt: where the field matches the WMM within this (and its\n"

@@ -3,8 +3,8 @@
 // (beyond the paper; docs/global.md, "Robust window").
 //
 // Why: in the levelled frame north is a constant, or a slow ramp at the gyroscope's residual yaw
-// bias. Indoors the compass is bent, by tens of degrees, wherever the walker passes steel; on the
-// Inria disturbed walks it is off by more than 15 deg 13-79% of the time. A recursive filter
+// bias. Indoors the compass is bent, by tens of degrees, wherever the walker passes steel (on the
+// corpus's disturbed walks, by more than 15 deg much of the time). A recursive filter
 // (complementary, tracking) averages those readings in, and its drift estimate carries the error
 // on after the disturbance. A fit over a window instead finds where most readings agree, and a
 // redescending loss gives the readings far from that agreement no weight at all. The loss's
@@ -34,13 +34,9 @@ namespace walkcompass {
 
 struct RobustNorthSettings {
   double bucket = 1.0;            ///< s, levelled field averaged into one reading (fixed grid)
-  /// s, readings the fit uses. Fitted on Guillaume's Inria traces (30, 45, 60, 90, 120 s: sum of
-  /// the 8 north-only medians 34.3 at 45, 31.9 at 60 and 90), checked on Thibaud's (60 best).
-  double window = 60.0;
-  // The search and the refits cost ~5% of the pipeline's instructions (docs/performance.md);
-  // these four were set for cost among settings that score alike on Guillaume's traces (sum of
-  // the 8 north-only medians 32.9-33.4 deg; search every 10 s, drift candidates +-2 x 0.002,
-  // 2 iterations: 33.0).
+  double window = 60.0;           ///< s, readings the fit uses (fitted)
+  // The search and the refits cost ~5% of the pipeline's instructions (docs/performance.md):
+  // the next four were set for cost among settings that score alike.
   double search_interval = 20.0;  ///< s between global searches for the mode (0: every reading)
   double search_step_deg = 3.0;   ///< deg, azimuth grid (histogram bin) of the search
   double drift_step = 0.003;      ///< rad/s, spacing of the drift candidates of the search
@@ -57,23 +53,15 @@ struct RobustNorthSettings {
   /// (a line through a few seconds of readings is all slope noise).
   int min_drift_readings = 10;
   double max_drift = 0.2;         ///< rad/s, clamp of the fitted drift (iOS gyroscopes: 0.1)
-  /// readings: when this many newest readings in a row all lie beyond the fit's biweight scale
-  /// (no weight at all), the line has lost the present (a slope bent by a disturbance at the
-  /// window's end, extrapolated away from where the compass now agrees), and the search runs
-  /// anew, out of turn. Longer than a pass by a disturbance (seconds), shorter than the search
-  /// interval. Both users' sum of the 8 north-only medians: 31.6 / 53.2 without, 31.7 / 53.1 at
-  /// 5, 31.6 / 53.0 at 8 and 12 (p90s: ear dist 23.9 -> 17.0, pocket dist 27.0 -> 23.7 at 12);
-  /// docs/global.md "Robust window". 0 = only the scheduled searches.
+  /// readings: when this many newest readings in a row all lie beyond the fit's biweight scale,
+  /// the line has lost the present (a slope bent by a disturbance at the window's end), and the
+  /// search runs anew, out of turn: longer than a pass by a disturbance (seconds), shorter than
+  /// the search interval (fitted). 0 = only the scheduled searches.
   int lost_readings = 12;
   /// µT: a reading counts by 1 / (1 + (spread / spread_scale_ut)^2), spread = the RMS deviation
-  /// of its bucket's levelled-field samples from their mean. Where the field is clean it is
-  /// steady in the levelled frame (a µT or two of noise and tilt error); walking through a
-  /// disturbance's gradient it changes within the second (the fusion source's quasi-static
-  /// test, as a weight). On the 48 Inria pocket, swing and ear walks, readings with a spread
-  /// above 8 µT were > 15 deg off 67-91% of the time, below it ~40% (dist) / 25% (nodist).
-  /// Both users' sum of the 8 north-only medians: 31.6 / 53.0 off, 30.8 / 50.3 at 4, 31.1 /
-  /// 50.9 at 6, 30.9 / 51.0 at 8, 30.9 / 51.6 at 10, 31.4 / 52.9 at 24; docs/global.md
-  /// "Session 10". 0 = every reading alike.
+  /// of its bucket's samples from their mean: a clean field is steady in the levelled frame,
+  /// walking through a disturbance's gradient it changes within the second (the fusion
+  /// source's quasi-static test, as a weight; fitted). 0 = every reading alike.
   double spread_scale_ut = 8.0;
   double sigma_floor_deg = 3.0;   ///< deg, least 1-sigma reported
 };

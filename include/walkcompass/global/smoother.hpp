@@ -1,4 +1,4 @@
-// walkcompass — offline forward-backward smoothing of north (issue 3, "beyond the paper"): a
+// walkcompass — offline forward-backward smoothing of north (beyond the paper; docs/global.md "Smoothing"): a
 // Rauch-Tung-Striebel smoother on the same model as the fusion's Kalman filter (north azimuth
 // alpha in the levelled frame and its drift rate b, alpha' = b), run over every north reading a
 // source accepted (GlobalDirection::record_measurements). Each heading then uses the readings
@@ -13,12 +13,13 @@
 
 namespace walkcompass {
 
-/// Model of the smoother: the fusion's own tunables (GlobalDirectionSettings), each with its unit.
+/// Model of the smoother: the fusion's own tunables, their defaults GlobalDirectionSettings'.
 struct NorthSmootherSettings {
-  double north_noise = 1e-3;         ///< rad/sqrt(s), random walk of north in the frame
-  double yaw_bias_noise = 1e-4;      ///< rad/s/sqrt(s), random walk of the frame's yaw drift
-  double initial_bias_sigma = 0.01;  ///< rad/s, 1-sigma of the drift before the first reading
-  double huber_k = 1.5;  ///< normalised innovation beyond which a reading is down-weighted
+  double north_noise = GlobalDirectionSettings{}.north_noise;        ///< rad/sqrt(s)
+  double yaw_bias_noise = GlobalDirectionSettings{}.yaw_bias_noise;  ///< rad/s/sqrt(s)
+  /// rad/s, 1-sigma of the drift before the first reading
+  double initial_bias_sigma = GlobalDirectionSettings{}.initial_bias_sigma;
+  double huber_k = GlobalDirectionSettings{}.huber_k;  ///< normalised innovation (Huber)
   [[nodiscard]] static NorthSmootherSettings from(const GlobalDirectionSettings& g);
 };
 
