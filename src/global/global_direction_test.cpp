@@ -62,10 +62,8 @@ double heading_of_y(const GlobalDirection& gd, double t) {
 }
 
 TEST(GlobalDirection, HeadingGeometryAndDeclination) {
-  GlobalDirectionSettings st;
-  st.source = NorthSource::compass;
-  st.declination_deg = 5.0;
-  st.have_declination = true;
+  const GlobalDirectionSettings st{
+      .source = NorthSource::compass, .declination_deg = 5.0, .have_declination = true};
   GlobalDirection gd(st);
   Synthetic s;
   s.disturbance = false;
@@ -84,9 +82,7 @@ TEST(GlobalDirection, HeadingGeometryAndDeclination) {
 
 TEST(GlobalDirection, FusionRejectsAPassingDisturbanceThatTheCompassFollows) {
   Synthetic s;
-  GlobalDirectionSettings base;
-  base.reference_field_ut = 48.0;
-  base.reference_dip_deg = 60.0;
+  const GlobalDirectionSettings base{.reference_field_ut = 48.0, .reference_dip_deg = 60.0};
   double worst_compass = 0.0, worst_fusion = 0.0, worst_compl = 0.0;
   for (NorthSource src : {NorthSource::compass, NorthSource::complementary, NorthSource::fusion}) {
     GlobalDirectionSettings st = base;
@@ -142,9 +138,7 @@ TEST(GlobalDirection, TrackingFollowsTheFramesYawDriftWithoutTheComplementarysLa
   double err[2] = {0.0, 0.0};
   int k = 0;
   for (NorthSource src : {NorthSource::complementary, NorthSource::tracking}) {
-    GlobalDirectionSettings st;
-    st.source = src;
-    GlobalDirection gd(st);
+    GlobalDirection gd(GlobalDirectionSettings{.source = src});
     for (double t = 0.0; t < 120.0; t += 0.02) gd.update_magnetometer(t, earth(20.0 + 0.5 * t), Quat::Identity());
     err[k++] = diff_deg(heading_of_y(gd, 120.0), -80.0);
   }
@@ -158,10 +152,7 @@ TEST(GlobalDirection, TrackingInBlocksFollowsThePerSampleFilter) {
   // that wanders fast (drift plus a 6 deg swing every 4 s: up to 10 deg/s; 50 Hz, jittered),
   // asked at block ends and inside a block; 2 s blocks, for contrast, lag visibly.
   const auto run = [](double block, double t_end) {
-    GlobalDirectionSettings st;
-    st.source = NorthSource::tracking;
-    st.north_block = block;
-    GlobalDirection gd(st);
+    GlobalDirection gd(GlobalDirectionSettings{.source = NorthSource::tracking, .north_block = block});
     for (int k = 0; 0.02 * k < t_end; ++k) {
       const double t = 0.02 * k + 0.003 * std::sin(2.3 * k);
       gd.update_magnetometer(t, earth(20.0 + 0.3 * t + 6.0 * std::sin(1.57 * t)), Quat::Identity());
@@ -180,10 +171,8 @@ TEST(GlobalDirection, ThePalmTakesTheComplementarysNorthBesideTheRobustFit) {
   // at 20, stays there. A palm step gets the former (and says so), any other step the latter;
   // with palm_complementary off, the palm gets the robust fit too.
   for (bool palm_complementary : {true, false}) {
-    GlobalDirectionSettings st;
-    st.source = NorthSource::robust;
-    st.palm_complementary = palm_complementary;
-    GlobalDirection gd(st);
+    GlobalDirection gd(GlobalDirectionSettings{.source = NorthSource::robust,
+                                               .palm_complementary = palm_complementary});
     for (double t = 0.0; t < 65.0; t += 0.02)
       gd.update_magnetometer(t, earth(t < 60.0 ? 20.0 : 60.0), Quat::Identity());
     const auto palm = gd.heading(65.0, Vec3::UnitY(), Quat::Identity(), std::nullopt, Placement::palm);

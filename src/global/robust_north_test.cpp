@@ -234,9 +234,7 @@ TEST(RobustNorth, NonFiniteSamplesMakeNoReading) {
 TEST(RobustNorth, AsTheNorthSourceOfGlobalDirection) {
   // In GlobalDirection the robust source reports the fit's north and the readings' scatter as
   // its sigma (at least the floor), and until its first reading the tracking loop's north.
-  GlobalDirectionSettings st;
-  st.source = NorthSource::robust;
-  GlobalDirection gd(st);
+  GlobalDirection gd(GlobalDirectionSettings{.source = NorthSource::robust});
   for (int k = 0; k < 20; ++k) gd.update_magnetometer(0.02 * k, field(70.0), Quat::Identity());
   ASSERT_TRUE(gd.north_azimuth(0.4).has_value());  // the tracking loop's, before 1 s
   EXPECT_NEAR(wrap_deg(*gd.north_azimuth(0.4) / kDeg - 70.0), 0.0, 1e-6);
@@ -244,7 +242,7 @@ TEST(RobustNorth, AsTheNorthSourceOfGlobalDirection) {
   const auto h = gd.heading(60.0, Vec3::UnitY(), Quat::Identity(), 0.0);
   ASSERT_TRUE(h.has_value());
   EXPECT_NEAR(wrap_deg(h->heading_deg + 70.0), 0.0, 1e-6);  // walking along +y: heading -north
-  EXPECT_NEAR(h->sigma_deg, st.robust.sigma_floor_deg, 1e-9);  // clean field: the floor
+  EXPECT_NEAR(h->sigma_deg, gd.settings().robust.sigma_floor_deg, 1e-9);  // clean field: the floor
   EXPECT_EQ(h->source, NorthSource::robust);
   EXPECT_EQ(to_string(NorthSource::robust), "robust");
   EXPECT_EQ(north_source_from_string("robust"), NorthSource::robust);
