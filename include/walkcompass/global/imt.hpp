@@ -17,12 +17,14 @@
 #include <optional>
 #include <vector>
 
+#include "walkcompass/global/global_direction_settings.hpp"
 #include "walkcompass/types.hpp"
 
 namespace walkcompass::imt {
 
 struct ImtSettings {
-  double step_deg = 1.0;          ///< deg, candidate azimuth spacing (1 deg or finer)
+  /// deg, candidate azimuth spacing (1 deg or finer); the IMT source's imt_step_deg
+  double step_deg = GlobalDirectionSettings{}.imt_step_deg;
   int refine_divisions = 20;      ///< each local minimum is refined to step_deg / this
   double field_ut = 48.0;         ///< µT, starting magnitude of G (WMM total intensity)
   double dip_deg = 60.0;          ///< deg, inclination of G (positive down), from the WMM
