@@ -76,17 +76,6 @@ set_tests_properties(cli.run_magnetic_north_notice PROPERTIES LABELS cli FIXTURE
   PASS_REGULAR_EXPRESSION "relative to MAGNETIC north")
 add_test(NAME cli.run_bad_date COMMAND ${WC} run ${SAMPLE} --date yesterday)
 set_tests_properties(cli.run_bad_date PROPERTIES LABELS cli WILL_FAIL TRUE)
-# The palm's turn lead is in seconds, 0..2: a value beyond is refused with the range.
-add_test(NAME cli.run_palm_turn_lead_range COMMAND ${WC} run ${SAMPLE} --palm-turn-lead 5)
-set_tests_properties(cli.run_palm_turn_lead_range PROPERTIES LABELS cli
-  PASS_REGULAR_EXPRESSION "--palm-turn-lead: Value 5 not in range 0[.0]* to 2")
-add_test(NAME cli.run_palm_axis_tilt_range COMMAND ${WC} run ${SAMPLE} --palm-axis-tilt -1)
-set_tests_properties(cli.run_palm_axis_tilt_range PROPERTIES LABELS cli
-  PASS_REGULAR_EXPRESSION "--palm-axis-tilt: Value -1 not in range 0[.0]* to 45")
-add_test(NAME cli.run_north_spread_range COMMAND ${WC} run ${SAMPLE} --north-spread 150)
-set_tests_properties(cli.run_north_spread_range PROPERTIES LABELS cli
-  PASS_REGULAR_EXPRESSION "--north-spread: Value 150 not in range 0[.0]* to 100")
-
 # walkcompass batch: one good trace, one with a malformed row and one without its header; the
 # good one's output is written (the same as `run`'s), the malformed row is counted (and fails the
 # trace under --strict), the unreadable one is reported, the others go on, the exit status is
@@ -136,6 +125,19 @@ function(wc_stderr_cases prefix fixture)
       PASS_REGULAR_EXPRESSION "${regex}")
   endforeach()
 endfunction()
+
+# Option values out of the settings' ranges (validate.hpp) are usage errors (exit code 2), named
+# with the setting, the value and the range; the help shows the same range.
+wc_stderr_cases(range no_fixture
+  "palm_turn_lead|run ${SAMPLE} --palm-turn-lead 5|--palm-turn-lead: local.palm_turn_lead = 5: allowed \\[0, 2\\] s.*exit=2"
+  "palm_axis_tilt|run ${SAMPLE} --palm-axis-tilt -1|--palm-axis-tilt: local.palm_axis_tilt_deg = -1: allowed \\[0, 45\\] deg.*exit=2"
+  "north_spread|run ${SAMPLE} --north-spread 150|--north-spread: global.robust.spread_scale_ut = 150: allowed \\[0, 100\\] uT.*exit=2"
+  "lat|batch ${SAMPLE} -o ${CMAKE_CURRENT_BINARY_DIR}/range_lat --lat 95 --lon 0|--lat: site.lat_deg = 95: allowed \\[-90, 90\\] deg.*exit=2"
+  "date|eval ${SAMPLE} --date 2019.5|--date: site.date_year = 2019.5: allowed \\[2024, 2031\\] decimal year.*exit=2"
+  "lat_alone|run ${SAMPLE} --lat 45|--lat and --lon go together.*exit=2")
+add_test(NAME cli.run_help_ranges COMMAND ${WC} run --help)
+set_tests_properties(cli.run_help_ranges PROPERTIES LABELS cli PASS_REGULAR_EXPRESSION
+  "--palm-turn-lead.*allowed: \\[0, 2\\] s.*--anchor")
 
 # ---- bad input (docs/bad-input.md): one test per row of its matrix --------------------------
 # The cases are written by tests/cli/make_bad_inputs.sh from the committed sample (see there for

@@ -368,6 +368,41 @@ static int cmd_bad_args(void) {
   wc_settings_default(&s);
   s.placement_min_confidence = 1.5;
   CHECK(wc_create(&s, &h) == WC_ERR_INVALID_SETTINGS && h == NULL);
+  /* Impossible values the C++ validate() refuses: a history no bounded memory holds, a gap of
+   * 0 s, a site outside the World Magnetic Model; the message names the field, its value and its
+   * range. */
+  wc_settings_default(&s);
+  s.history_s = 1e19;
+  CHECK(wc_create(&s, &h) == WC_ERR_INVALID_SETTINGS && h == NULL);
+  CHECK(strstr(wc_last_error(NULL), "settings.history_s") != NULL);
+  CHECK(strstr(wc_last_error(NULL), "1e+19") != NULL);
+  CHECK(strstr(wc_last_error(NULL), "(0, 60] s") != NULL);
+  wc_settings_default(&s);
+  s.gap_reset_s = 0.0;
+  CHECK(wc_create(&s, &h) == WC_ERR_INVALID_SETTINGS && h == NULL);
+  CHECK(strstr(wc_last_error(NULL), "settings.gap_reset_s") != NULL);
+  wc_settings_default(&s);
+  s.warmup_steps = -1;
+  s.max_turn_rate = inf;
+  CHECK(wc_create(&s, &h) == WC_ERR_INVALID_SETTINGS && h == NULL);
+  CHECK(strstr(wc_last_error(NULL), "settings.warmup_steps") != NULL);
+  CHECK(strstr(wc_last_error(NULL), "settings.max_turn_rate") != NULL);
+  wc_settings_default(&s);
+  s.has_site = 1;
+  s.site_lat_deg = 45.2;
+  s.site_lon_deg = 5.8;
+  s.site_alt_km = 0.2;
+  s.site_year = 2019.0;
+  CHECK(wc_create(&s, &h) == WC_ERR_INVALID_SETTINGS && h == NULL);
+  CHECK(strstr(wc_last_error(NULL), "settings.site_year") != NULL);
+  s.site_year = 2026.5;
+  s.site_lat_deg = 95.0;
+  CHECK(wc_create(&s, &h) == WC_ERR_INVALID_SETTINGS && h == NULL);
+  CHECK(strstr(wc_last_error(NULL), "settings.site_lat_deg") != NULL);
+  s.site_lat_deg = 45.2;
+  CHECK(wc_create(&s, &h) == WC_OK && h != NULL);
+  wc_destroy(h);
+  h = NULL;
 
   /* Defaults are sane and create a handle (NULL settings = defaults). */
   wc_settings_default(&s);

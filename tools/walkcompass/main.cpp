@@ -4,6 +4,7 @@
 #include <iostream>
 
 #include "commands.hpp"
+#include "options.hpp"
 #include "walkcompass/io/input_error.hpp"
 
 int main(int argc, char** argv) {
@@ -36,6 +37,9 @@ int main(int argc, char** argv) {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {
     return app.exit(e);
+  } catch (const walkcompass::cli::UsageError& e) {
+    std::cerr << "walkcompass: error: " << e.what() << '\n';
+    return 2;
   } catch (const walkcompass::InputError& e) {
     std::cerr << "walkcompass: error: " << e.what() << '\n';
     return 2;

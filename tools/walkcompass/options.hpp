@@ -3,6 +3,7 @@
 
 #include <CLI/CLI.hpp>
 #include <optional>
+#include <stdexcept>
 #include <string>
 
 #include "walkcompass/io/input_summary.hpp"
@@ -28,7 +29,16 @@ struct EstimatorOptions {
   std::string date;  ///< decimal year or YYYY-MM-DD; empty: meta.json's
 };
 
+/// A refused option value or combination: the command exits with code 2 (usage).
+struct UsageError : std::runtime_error {
+  using std::runtime_error::runtime_error;
+};
+
+/// The estimator's options of a sub-command; after parsing, check_options() refuses values out
+/// of range (validate.hpp) before the command runs.
 void add_estimator_options(CLI::App& cmd, EstimatorOptions& o);
+/// Throws UsageError naming each option whose value validate() or validate_site() refuses.
+void check_options(const EstimatorOptions& o);
 /// Settings from the options; "--placement meta" takes meta.json's placement. Location and date
 /// for the World Magnetic Model (declination, field, dip) come from --lat/--lon/--date, else
 /// from meta.json; `quiet` = false says on stderr when there is neither (magnetic north).
