@@ -46,26 +46,68 @@ if(WALKCOMPASS_WERROR)
   endif()
 endif()
 
-# ---- library -------------------------------------------------------------------------------
-# Every module folder under src/ (io, attitude, gait, local, sim, eval, core) contributes its
-# .cpp files; *_test.cpp files beside them are the unit tests.
-file(GLOB_RECURSE WALKCOMPASS_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/src/*.cpp)
-list(FILTER WALKCOMPASS_SOURCES EXCLUDE REGEX "_test\\.cpp$")
-add_library(walkcompass ${WALKCOMPASS_SOURCES})
-add_library(walkcompass::walkcompass ALIAS walkcompass)
-target_include_directories(walkcompass PUBLIC
-  $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>
-  $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
-# Internal headers shared across modules (src/util/), never installed.
-target_include_directories(walkcompass PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/src)
-target_link_libraries(walkcompass PUBLIC Eigen3::Eigen)
-target_compile_features(walkcompass PUBLIC cxx_std_20)
-target_compile_options(walkcompass PRIVATE ${WALKCOMPASS_WARNINGS})
-set_target_properties(walkcompass PROPERTIES POSITION_INDEPENDENT_CODE ON)
+# ---- libraries -------------------------------------------------------------------------------
+# Three layers, each depending only on the one below:
+#   walkcompass::core   the streaming estimator, no I/O: types, ring buffer, attitude, gait, local,
+#                       global, the geomagnetic model, settings validation and the C API (what a
+#                       phone links; Eigen only)
+#   walkcompass::io     readers of every recording format, trace files, meta.json (nlohmann_json,
+#                       private), the .COF reader of magnetic models
+#   walkcompass::eval   accuracy against ground truth and the walk simulator
+#   walkcompass::walkcompass  all three (an INTERFACE target, for the consumers of the one library)
+# Every module folder under src/ contributes its .cpp files; *_test.cpp files beside them are the
+# unit tests. Shared builds (BUILD_SHARED_LIBS) get VERSION / SOVERSION from the project version.
+if(PROJECT_VERSION_MAJOR EQUAL 0)
+  set(WALKCOMPASS_SOVERSION ${PROJECT_VERSION_MAJOR}.${PROJECT_VERSION_MINOR})  # 0.x: minor breaks
+else()
+  set(WALKCOMPASS_SOVERSION ${PROJECT_VERSION_MAJOR})
+endif()
+configure_file(cmake/version.h.in ${CMAKE_CURRENT_BINARY_DIR}/include/walkcompass/version.h @ONLY)
 
-# meta.json is parsed with nlohmann/json (header-only, private to the library).
+file(GLOB_RECURSE WALKCOMPASS_SOURCES CONFIGURE_DEPENDS RELATIVE ${CMAKE_CURRENT_SOURCE_DIR}
+  ${CMAKE_CURRENT_SOURCE_DIR}/src/*.cpp)
+list(FILTER WALKCOMPASS_SOURCES EXCLUDE REGEX "_test\\.cpp$")
+set(WALKCOMPASS_IO_SOURCES ${WALKCOMPASS_SOURCES})
+list(FILTER WALKCOMPASS_IO_SOURCES INCLUDE REGEX "^src/(io/|geomag/cof_reader\\.cpp$)")
+set(WALKCOMPASS_EVAL_SOURCES ${WALKCOMPASS_SOURCES})
+list(FILTER WALKCOMPASS_EVAL_SOURCES INCLUDE REGEX "^src/(eval|sim)/")
+set(WALKCOMPASS_CORE_SOURCES ${WALKCOMPASS_SOURCES})
+list(REMOVE_ITEM WALKCOMPASS_CORE_SOURCES ${WALKCOMPASS_IO_SOURCES} ${WALKCOMPASS_EVAL_SOURCES})
+
+function(walkcompass_add_library name)
+  add_library(walkcompass_${name} ${ARGN})
+  add_library(walkcompass::${name} ALIAS walkcompass_${name})
+  target_include_directories(walkcompass_${name} PUBLIC
+    $<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}/include>
+    $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
+  # Internal headers shared across modules (src/util/, src/capi/), never installed.
+  target_include_directories(walkcompass_${name} PRIVATE ${PROJECT_SOURCE_DIR}/src)
+  target_compile_features(walkcompass_${name} PUBLIC cxx_std_20)
+  target_compile_options(walkcompass_${name} PRIVATE ${WALKCOMPASS_WARNINGS})
+  set_target_properties(walkcompass_${name} PROPERTIES POSITION_INDEPENDENT_CODE ON
+    EXPORT_NAME ${name} VERSION ${PROJECT_VERSION} SOVERSION ${WALKCOMPASS_SOVERSION})
+endfunction()
+
+walkcompass_add_library(core ${WALKCOMPASS_CORE_SOURCES})
+target_link_libraries(walkcompass_core PUBLIC Eigen3::Eigen)
+# A C program that links the core (the C API) with the C compiler's driver needs the C++ runtime
+# the C++ driver adds (GCC: stdc++ and m): given here for C links, and in walkcompass.pc.
+set(WALKCOMPASS_CXX_RUNTIME ${CMAKE_CXX_IMPLICIT_LINK_LIBRARIES})
+list(REMOVE_ITEM WALKCOMPASS_CXX_RUNTIME ${CMAKE_C_IMPLICIT_LINK_LIBRARIES})
+target_link_libraries(walkcompass_core INTERFACE "$<$<LINK_LANGUAGE:C>:${WALKCOMPASS_CXX_RUNTIME}>")
+
+walkcompass_add_library(io ${WALKCOMPASS_IO_SOURCES})
+target_link_libraries(walkcompass_io PUBLIC walkcompass_core)
+walkcompass_add_library(eval ${WALKCOMPASS_EVAL_SOURCES})
+target_link_libraries(walkcompass_eval PUBLIC walkcompass_core)
+# meta.json and the eval report's JSON: nlohmann/json (header-only, private to the libraries).
 find_package(nlohmann_json 3 REQUIRED)
-target_link_libraries(walkcompass PRIVATE nlohmann_json::nlohmann_json)
+target_link_libraries(walkcompass_io PRIVATE nlohmann_json::nlohmann_json)
+target_link_libraries(walkcompass_eval PRIVATE nlohmann_json::nlohmann_json)
+
+add_library(walkcompass INTERFACE)
+add_library(walkcompass::walkcompass ALIAS walkcompass)
+target_link_libraries(walkcompass INTERFACE walkcompass_core walkcompass_io walkcompass_eval)
 
 # ---- command-line tool -----------------------------------------------------------------------
 if(WALKCOMPASS_BUILD_TOOL)
@@ -74,18 +116,25 @@ if(WALKCOMPASS_BUILD_TOOL)
   file(GLOB WALKCOMPASS_TOOL_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/tools/walkcompass/*.cpp)
   add_executable(walkcompass_cli ${WALKCOMPASS_TOOL_SOURCES})
   set_target_properties(walkcompass_cli PROPERTIES OUTPUT_NAME walkcompass)
-  target_link_libraries(walkcompass_cli PRIVATE walkcompass CLI11::CLI11 nlohmann_json::nlohmann_json
+  target_link_libraries(walkcompass_cli PRIVATE walkcompass::walkcompass CLI11::CLI11 nlohmann_json::nlohmann_json
     Threads::Threads)
   target_compile_options(walkcompass_cli PRIVATE ${WALKCOMPASS_WARNINGS})
+  # --version: the generated walkcompass/version.h (installed with the headers).
+  set_source_files_properties(tools/walkcompass/main.cpp PROPERTIES
+    INCLUDE_DIRECTORIES ${PROJECT_BINARY_DIR}/include)
   install(TARGETS walkcompass_cli RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
 endif()
 
-# ---- install / package -----------------------------------------------------------------------
+# ---- install / package ----------------------------------------------------------------------
 include(CMakePackageConfigHelpers)
-install(TARGETS walkcompass EXPORT walkcompassTargets
+install(TARGETS walkcompass_core walkcompass_io walkcompass_eval walkcompass
+  EXPORT walkcompassTargets
   ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR}
-  LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR})
+  LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR}
+  RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
 install(DIRECTORY include/walkcompass DESTINATION ${CMAKE_INSTALL_INCLUDEDIR})
+install(FILES ${CMAKE_CURRENT_BINARY_DIR}/include/walkcompass/version.h
+  DESTINATION ${CMAKE_INSTALL_INCLUDEDIR}/walkcompass)
 install(EXPORT walkcompassTargets NAMESPACE walkcompass:: FILE walkcompassTargets.cmake
   DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/walkcompass)
 configure_package_config_file(cmake/walkcompassConfig.cmake.in
@@ -97,6 +146,26 @@ install(FILES ${CMAKE_CURRENT_BINARY_DIR}/walkcompassConfig.cmake
   ${CMAKE_CURRENT_BINARY_DIR}/walkcompassConfigVersion.cmake
   DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/walkcompass)
 
+# pkg-config (the core and its C API). The prefix is found from the .pc file's own place, so
+# that an install moved elsewhere (or made with cmake --install --prefix) still points right.
+file(RELATIVE_PATH WALKCOMPASS_PC_PREFIX_FROM_PCDIR
+  /prefix/${CMAKE_INSTALL_LIBDIR}/pkgconfig /prefix)
+string(REGEX REPLACE "/$" "" WALKCOMPASS_PC_PREFIX_FROM_PCDIR "${WALKCOMPASS_PC_PREFIX_FROM_PCDIR}")
+list(JOIN WALKCOMPASS_CXX_RUNTIME " -l" WALKCOMPASS_PC_RUNTIME)
+if(WALKCOMPASS_PC_RUNTIME)
+  set(WALKCOMPASS_PC_RUNTIME "-l${WALKCOMPASS_PC_RUNTIME}")
+endif()
+if(BUILD_SHARED_LIBS)  # the .so brings the C++ runtime itself
+  set(WALKCOMPASS_PC_LIBS "")
+  set(WALKCOMPASS_PC_LIBS_PRIVATE "${WALKCOMPASS_PC_RUNTIME}")
+else()  # a C link of the static library needs it
+  set(WALKCOMPASS_PC_LIBS "${WALKCOMPASS_PC_RUNTIME}")
+  set(WALKCOMPASS_PC_LIBS_PRIVATE "")
+endif()
+configure_file(cmake/walkcompass.pc.in ${CMAKE_CURRENT_BINARY_DIR}/walkcompass.pc @ONLY)
+install(FILES ${CMAKE_CURRENT_BINARY_DIR}/walkcompass.pc
+  DESTINATION ${CMAKE_INSTALL_LIBDIR}/pkgconfig)
+
 # ---- tests ----------------------------------------------------------------------------------
 if(WALKCOMPASS_BUILD_TESTS)
   enable_testing()
@@ -104,6 +173,12 @@ if(WALKCOMPASS_BUILD_TESTS)
   if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/tests/c_api/CMakeLists.txt)
     add_subdirectory(tests/c_api)
   endif()
+endif()
+
+# ---- examples (built and run as tests) ----------------------------------------------------
+option(WALKCOMPASS_BUILD_EXAMPLES "Build the examples in examples/" ON)
+if(WALKCOMPASS_BUILD_EXAMPLES)
+  add_subdirectory(examples)
 endif()
 
 # ---- fuzz targets ---------------------------------------------------------------------------
