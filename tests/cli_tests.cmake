@@ -135,6 +135,21 @@ wc_stderr_cases(range no_fixture
   "lat|batch ${SAMPLE} -o ${CMAKE_CURRENT_BINARY_DIR}/range_lat --lat 95 --lon 0|--lat: site.lat_deg = 95: allowed \\[-90, 90\\] deg.*exit=2"
   "date|eval ${SAMPLE} --date 2019.5|--date: site.date_year = 2019.5: allowed \\[2024, 2031\\] decimal year.*exit=2"
   "lat_alone|run ${SAMPLE} --lat 45|--lat and --lon go together.*exit=2")
+# --version, and the exit codes: 0 ok, 1 some recordings failed, 2 bad input or usage (CLI11's
+# own usage errors 105-109 included); --help documents them.
+add_test(NAME cli.version COMMAND ${WC} --version)
+set_tests_properties(cli.version PROPERTIES LABELS cli PASS_REGULAR_EXPRESSION
+  "^walkcompass ${PROJECT_VERSION}\n$")
+add_test(NAME cli.help_exit_codes COMMAND ${WC} --help)
+set_tests_properties(cli.help_exit_codes PROPERTIES LABELS cli PASS_REGULAR_EXPRESSION
+  "Exit codes: 0 success; 1 some recordings failed.*2 bad input or usage")
+wc_stderr_cases(usage no_fixture
+  "unknown_option|run ${SAMPLE} --no-such-option|The following argument was not expected: --no-such-option.*exit=2"
+  "bad_choice|run ${SAMPLE} --north nowhere|--north: nowhere not in.*exit=2"
+  "not_a_number|run ${SAMPLE} --palm-turn-lead soon|--palm-turn-lead.*soon.*exit=2")
+add_test(NAME cli.usage_no_subcommand COMMAND sh -c "\"$0\" 2>&1; echo \"exit=$?\"" ${WC})
+set_tests_properties(cli.usage_no_subcommand PROPERTIES LABELS cli PASS_REGULAR_EXPRESSION
+  "subcommand is required.*exit=2")
 add_test(NAME cli.run_help_ranges COMMAND ${WC} run --help)
 set_tests_properties(cli.run_help_ranges PROPERTIES LABELS cli PASS_REGULAR_EXPRESSION
   "--palm-turn-lead.*allowed: \\[0, 2\\] s.*--anchor")

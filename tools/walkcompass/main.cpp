@@ -2,10 +2,12 @@
 #include <CLI/CLI.hpp>
 #include <exception>
 #include <iostream>
+#include <string>
 
 #include "commands.hpp"
 #include "options.hpp"
 #include "walkcompass/io/input_error.hpp"
+#include "walkcompass/version.h"
 
 int main(int argc, char** argv) {
   CLI::App app{
@@ -23,7 +25,10 @@ int main(int argc, char** argv) {
       "  walkcompass info PATH            what a recording is (any supported format)\n"
       "  walkcompass convert PATH -o DIR  any supported recording as a walkcompass trace\n\n"
       "Bad rows are skipped and counted (summary on stderr; --strict makes them errors):\n"
-      "docs/bad-input.md.\n"};
+      "docs/bad-input.md.\n\n"
+      "Exit codes: 0 success; 1 some recordings failed (or another runtime error);\n"
+      "2 bad input or usage (unknown option, value out of range, unreadable file).\n"};
+  app.set_version_flag("--version", std::string("walkcompass ") + WALKCOMPASS_VERSION);
   app.require_subcommand(1);
   walkcompass::cli::register_run(app);
   walkcompass::cli::register_batch(app);
@@ -36,7 +41,10 @@ int main(int argc, char** argv) {
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {
-    return app.exit(e);
+    // CLI11's own codes for usage errors (100 and above: 105-109 for a bad command line) become
+    // 2; --help and --version exit with 0, a command's CLI::RuntimeError with its own code.
+    const int code = app.exit(e);
+    return code >= static_cast<int>(CLI::ExitCodes::IncorrectConstruction) ? 2 : code;
   } catch (const walkcompass::cli::UsageError& e) {
     std::cerr << "walkcompass: error: " << e.what() << '\n';
     return 2;
