@@ -146,6 +146,19 @@ install(FILES ${CMAKE_CURRENT_BINARY_DIR}/walkcompassConfig.cmake
   ${CMAKE_CURRENT_BINARY_DIR}/walkcompassConfigVersion.cmake
   DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/walkcompass)
 
+# The code's licence and the bundled data's notices (data/ keeps its sources' licences; the
+# WMM2025 coefficients compiled into the core are public domain: data/geomag/NOTICE.md).
+install(FILES LICENSE DESTINATION ${CMAKE_INSTALL_DOCDIR})
+install(FILES data/NOTICE.md data/LICENCE-inria-attitude-CeCILL-2.1
+  DESTINATION ${CMAKE_INSTALL_DOCDIR}/data)
+install(FILES data/geomag/NOTICE.md DESTINATION ${CMAKE_INSTALL_DOCDIR}/data/geomag)
+install(FILES data/formats/NOTICE.md DESTINATION ${CMAKE_INSTALL_DOCDIR}/data/formats)
+install(FILES data/formats/ms-ilc/LICENSE DESTINATION ${CMAKE_INSTALL_DOCDIR}/data/formats/ms-ilc)
+install(FILES data/formats/inria-android/LICENCE
+  DESTINATION ${CMAKE_INSTALL_DOCDIR}/data/formats/inria-android)
+install(FILES data/formats/inria-ios/LICENCE
+  DESTINATION ${CMAKE_INSTALL_DOCDIR}/data/formats/inria-ios)
+
 # pkg-config (the core and its C API). The prefix is found from the .pc file's own place, so
 # that an install moved elsewhere (or made with cmake --install --prefix) still points right.
 file(RELATIVE_PATH WALKCOMPASS_PC_PREFIX_FROM_PCDIR

@@ -1,6 +1,7 @@
 # The installed package from its consumers' side (ctest: install.*): installs the build into
-# PREFIX, then configures, builds and runs a pure-C CMake consumer, a C++ CMake consumer and a C
-# program built with pkg-config, each on the bundled sample; every one must print headings.
+# PREFIX (checking that the licence and the data notices are there), then configures, builds
+# and runs a pure-C CMake consumer, a C++ CMake consumer and a C program built with pkg-config,
+# each on the bundled sample; every one must print headings.
 #
 #   cmake -DBUILD_DIR=... -DWORK=... -DSOURCE_DIR=... -DSAMPLE=... -DCC=... -P consume.cmake
 cmake_minimum_required(VERSION 3.25)
@@ -29,6 +30,13 @@ function(check_headings what output)
 endfunction()
 
 run(${CMAKE_COMMAND} --install ${BUILD_DIR} --prefix ${prefix})
+# The licence of the code and the notices of the bundled data travel with the package.
+foreach(f LICENSE data/NOTICE.md data/LICENCE-inria-attitude-CeCILL-2.1 data/geomag/NOTICE.md
+          data/formats/NOTICE.md data/formats/ms-ilc/LICENSE)
+  if(NOT EXISTS ${prefix}/share/doc/walkcompass/${f})
+    message(FATAL_ERROR "not installed: share/doc/walkcompass/${f}")
+  endif()
+endforeach()
 
 foreach(lang c cpp)
   if(lang STREQUAL "c")
