@@ -37,3 +37,12 @@ add_test(NAME install.consumers COMMAND ${CMAKE_COMMAND}
   -DSOURCE_DIR=${PROJECT_SOURCE_DIR} -DSAMPLE=${PROJECT_SOURCE_DIR}/data/sample
   -DCC=${CMAKE_C_COMPILER} -P ${CMAKE_CURRENT_SOURCE_DIR}/install/consume.cmake)
 set_tests_properties(install.consumers PROPERTIES LABELS install TIMEOUT 900)
+
+# Layers: no core source or header includes an io, eval or sim header (tests/layers.cmake).
+list(JOIN WALKCOMPASS_CORE_SOURCES "\n" core_sources)
+file(WRITE ${CMAKE_CURRENT_BINARY_DIR}/core_sources.txt "${core_sources}\n")
+add_test(NAME layers.core_includes COMMAND ${CMAKE_COMMAND} -DSOURCE_DIR=${PROJECT_SOURCE_DIR}
+  -DCORE_SOURCES_FILE=${CMAKE_CURRENT_BINARY_DIR}/core_sources.txt
+  -P ${CMAKE_CURRENT_SOURCE_DIR}/layers.cmake)
+set_tests_properties(layers.core_includes PROPERTIES LABELS unit
+  PASS_REGULAR_EXPRESSION "none includes io, eval or sim")
