@@ -32,11 +32,14 @@ endif()
 # The installed package from its consumers' side: a pure-C CMake project, a C++ one and a C
 # program built with pkg-config, against `cmake --install` into a prefix in the build tree
 # (tests/install/consume.cmake). Label "install"; builds whole programs, so not among the fast.
-add_test(NAME install.consumers COMMAND ${CMAKE_COMMAND}
-  -DBUILD_DIR=${PROJECT_BINARY_DIR} -DWORK=${CMAKE_CURRENT_BINARY_DIR}/install_consumers
-  -DSOURCE_DIR=${PROJECT_SOURCE_DIR} -DSAMPLE=${PROJECT_SOURCE_DIR}/data/sample
-  -DCC=${CMAKE_C_COMPILER} -P ${CMAKE_CURRENT_SOURCE_DIR}/install/consume.cmake)
-set_tests_properties(install.consumers PROPERTIES LABELS install TIMEOUT 900)
+# Not in sanitizer builds: their libraries need the sanitizer runtimes the consumers do not link.
+if(NOT WALKCOMPASS_SANITIZE AND NOT WALKCOMPASS_FUZZ)
+  add_test(NAME install.consumers COMMAND ${CMAKE_COMMAND}
+    -DBUILD_DIR=${PROJECT_BINARY_DIR} -DWORK=${CMAKE_CURRENT_BINARY_DIR}/install_consumers
+    -DSOURCE_DIR=${PROJECT_SOURCE_DIR} -DSAMPLE=${PROJECT_SOURCE_DIR}/data/sample
+    -DCC=${CMAKE_C_COMPILER} -P ${CMAKE_CURRENT_SOURCE_DIR}/install/consume.cmake)
+  set_tests_properties(install.consumers PROPERTIES LABELS install TIMEOUT 900)
+endif()
 
 # Layers: no core source or header includes an io, eval or sim header (tests/layers.cmake).
 list(JOIN WALKCOMPASS_CORE_SOURCES "\n" core_sources)

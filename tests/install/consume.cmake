@@ -56,6 +56,7 @@ endforeach()
 # pkg-config: the C program with the C compiler alone.
 find_program(PKG_CONFIG pkg-config REQUIRED)
 file(GLOB pcdir ${prefix}/lib*/pkgconfig ${prefix}/lib/*/pkgconfig)
+list(JOIN pcdir ":" pcdir)
 set(ENV{PKG_CONFIG_PATH} "${pcdir}")
 run(${PKG_CONFIG} --cflags --libs walkcompass)
 string(STRIP "${run_output}" flags)
