@@ -7,6 +7,8 @@
 #                   (WALKCOMPASS_FUZZ_SMOKE seconds per target, default 15; 0 skips it).
 # Real-data tests (label "real") use the corpus at ../shared/data/real or $WALKCOMPASS_CORPUS and
 # say they were skipped when it is absent. docs/fuzzing.md has the long fuzz runs.
+# Then the Python package (python/): built into a venv in build-python/, its pytest tests compared
+# with the command of stage 1 (scripts/python_test.sh).
 set -euo pipefail
 cd "$(dirname "$0")/.."
 bash scripts/deps.sh
@@ -30,3 +32,6 @@ FUZZ_SEEDS_ONLY=1 FUZZ_NICE=0 BUILD_JOBS=$jobs bash scripts/fuzz.sh
 if [[ ${WALKCOMPASS_FUZZ_SMOKE:-15} != 0 ]]; then
   FUZZ_NICE=0 FUZZ_JOBS=$jobs BUILD_JOBS=$jobs bash scripts/fuzz.sh "${WALKCOMPASS_FUZZ_SMOKE:-15}"
 fi
+
+echo "== python: the Python package and its tests (build-python/)"
+bash scripts/python_test.sh build-python build/walkcompass
