@@ -154,7 +154,6 @@ const Entry kEntries[] = {
     WC_SETTING(global.imt_min_confidence, closed(0.0, 1.0)),
     WC_SETTING(global.imt_clean_field_ut, closed(0.0, 100.0, "uT")),
     WC_SETTING(global.imt_clean_dip_deg, closed(0.0, 90.0, "deg")),
-    WC_SETTING(global.fix_max_age, positive(kMaxTime, "s")),
 
     WC_SETTING(history, positive(60.0, "s")),
     WC_SETTING(gap_reset, positive(kMaxTime, "s")),
