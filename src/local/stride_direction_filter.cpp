@@ -1,0 +1,323 @@
+#include "walkcompass/local/stride_direction_filter.hpp"
+
+#include <algorithm>
+#include <cmath>
+
+#include "walkcompass/step_event.hpp"
+
+namespace walkcompass {
+namespace {
+
+constexpr double kPi = 3.14159265358979323846;
+
+// Capacity of a ring sized by a setting (steps, clamped to 1..256).
+std::size_t steps_capacity(int steps) { return static_cast<std::size_t>(std::clamp(steps, 1, 256)); }
+
+// Component-wise median of unit vectors, re-projected perpendicular to `up` and normalised.
+// `c` is scratch space (its capacity is reserved by the caller).
+Vec3 median_direction(const std::vector<Vec3>& v, const Vec3& up, std::vector<double>& c) {
+  Vec3 m;
+  c.resize(v.size());
+  for (int k = 0; k < 3; ++k) {
+    for (std::size_t i = 0; i < v.size(); ++i) c[i] = v[i][k];
+    std::nth_element(c.begin(), c.begin() + static_cast<std::ptrdiff_t>(c.size() / 2), c.end());
+    m[k] = c[c.size() / 2];
+  }
+  m -= m.dot(up) * up;
+  if (m.norm() < 1e-9) return v.back();
+  return m.normalized();
+}
+
+}  // namespace
+
+StrideDirectionFilter::WalkState::WalkState(const LocalDirectionSettings& s)
+    : done(kMaxHistorySteps),
+      axis_offsets_y(steps_capacity(s.palm_axis_hold_steps)),
+      axis_offsets_x(axis_offsets_y.capacity()),
+      axis_pairs(axis_offsets_y.capacity()),
+      tilt_sensitivities(axis_offsets_y.capacity()),
+      strengths(steps_capacity(s.strength_steps)) {}
+
+StrideDirectionFilter::StrideDirectionFilter(const LocalDirectionSettings& settings)
+    : s_(settings), fresh_(settings), state_(settings) {
+  same.reserve(kMaxHistorySteps);
+  same_w.reserve(kMaxHistorySteps);
+  median_scratch.reserve(kMaxHistorySteps);
+  spread_scratch.reserve(kMaxHistorySteps);
+  offset_scratch.reserve(std::max(state_.axis_offsets_y.capacity(), state_.strengths.capacity()));
+}
+
+StrideEstimate StrideDirectionFilter::update(const StepWindow& w, Placement placement,
+                                             std::optional<double> yaw_rate) {
+  StrideEstimate out;
+  const Vec3 up = w.orientation_at_t.conjugate() * Vec3::UnitZ();
+  const PlacementRule& rule = s_.rule_for(placement);
+  std::optional<StepDirection> dir;
+  if (!yaw_rate)
+    out.flags |= kStepIncomplete;
+  else if (turning(*yaw_rate))
+    out.flags |= kStepTurning;
+  else if (w.period > 0.0)
+    dir = step_direction(w, placement);
+  screen(dir, rule, placement, out.flags);
+  remember(dir, w, placement);
+  if (!gather(rule, w.index)) {
+    out.flags |= kStepWarmingUp;
+    return out;
+  }
+  Vec3 axis = signed_by_vote(filtered_axis(rule, up));
+  // The palm's screen-axis prior and turn lead are ours, not the paper's: its rules as written
+  // (LdeMethod::paper) go without them.
+  if (placement == Placement::palm && s_.method != LdeMethod::paper) {
+    axis = apply_axis_prior(axis, up);
+    axis = apply_turn_lead(axis, up);
+  }
+  out.local = axis;
+  out.sigma_deg = local_sigma(axis, rule);
+  return out;
+}
+
+// A stride turning fast about the vertical gives no estimate of its own: over a stride the limb
+// returns to the same phase, so the rotation between its ends is the body's turn.
+bool StrideDirectionFilter::turning(double yaw_rate) {
+  state_.yaw_rate = yaw_rate;
+  state_.turn_rate = std::abs(yaw_rate);
+  if (state_.turn_rate > s_.max_turn_rate) {
+    state_.turn_holdoff = s_.turn_holdoff_steps;
+    return true;
+  }
+  if (state_.turn_holdoff > 0) {
+    // The strides just after a sharp turn still carry it (speed and heading changing).
+    --state_.turn_holdoff;
+    return true;
+  }
+  return false;
+}
+
+// The raw direction of one stride by the method's per-step rule (levelled frame).
+std::optional<StepDirection> StrideDirectionFilter::step_direction(const StepWindow& w,
+                                                                   Placement placement) {
+  if (s_.method != LdeMethod::paper) return hwa_rule_step_direction(w, placement, s_);
+  std::optional<StepDirection> dir = paper_step_direction(w, s_, state_.previous_world);
+  if (dir && state_.previous_world) {
+    // Paper: the resultant of the primary and secondary legs' vectors cancels the sway.
+    const Vec3 sum = dir->world + *state_.previous_world;
+    state_.previous_world = dir->world;
+    if (sum.norm() > 1e-9) dir->world = sum.normalized();
+  } else if (dir) {
+    state_.previous_world = dir->world;
+  }
+  return dir;
+}
+
+// Strides that carry something other than the gait neither vote nor enter the median.
+void StrideDirectionFilter::screen(std::optional<StepDirection>& dir, const PlacementRule& rule,
+                                   Placement placement, std::uint32_t& flags) {
+  // Two steps that disagree: a change of speed into or out of a turn (docs/accuracy.md, "Steps
+  // that disagree").
+  if (dir && rule.max_step_disagreement_deg < 180.0 &&
+      dir->step_agreement < std::cos(rule.max_step_disagreement_deg * kPi / 180.0)) {
+    dir.reset();
+    flags |= kStepStepsDisagree;
+  }
+  if (dir && s_.method != LdeMethod::paper && weak_stride(*dir, placement)) {
+    dir.reset();
+    flags |= kStepWeak;
+  }
+}
+
+// Keeps the stride's raw direction (device frame at its heel strike) for the filter.
+void StrideDirectionFilter::remember(const std::optional<StepDirection>& dir, const StepWindow& w,
+                                     Placement placement) {
+  DoneStep d;
+  d.index = w.index;
+  if (dir && placement == Placement::palm) state_.tilt_sensitivities.push_back(dir->tilt_sensitivity);
+  if (dir) {
+    d.local = (w.orientation_at_t.conjugate() * dir->world).normalized();
+    d.strength = dir->strength;
+    d.valid = true;
+    ++state_.estimates;
+  }
+  state_.done.push_back(d);  // full: the oldest step leaves
+}
+
+// The steps the median filter combines, newest first, into `same`: the recent valid steps of the
+// same leg (the phone sits on the same limb at the same phase, so their device-frame directions
+// agree, through turns too) or of both legs (palm). False while warming up.
+bool StrideDirectionFilter::gather(const PlacementRule& rule, std::uint64_t index) {
+  same.clear();
+  same_w.clear();
+  for (auto it = state_.done.rbegin(); it != state_.done.rend(); ++it) {
+    if (it->valid && (rule.both_legs || (it->index % 2) == (index % 2))) {
+      same.push_back(it->local);
+      same_w.push_back(it->strength);
+    }
+    if (static_cast<int>(same.size()) >= rule.median_steps) break;
+  }
+  return !same.empty() && state_.estimates >= s_.warmup_steps;
+}
+
+// Median filter (paper: "to remove random jerks") of the axis, then the mean of the steps within
+// trim_deg of that median: the median rejects the jerks, the mean of the rest is the more
+// efficient estimate of what remains.
+Vec3 StrideDirectionFilter::filtered_axis(const PlacementRule& rule, const Vec3& up) {
+  // Align every vector with the newest one before the median: the median gives the axis.
+  for (auto& v : same)
+    if (v.dot(same.front()) < 0.0) v = -v;
+  Vec3 axis = median_direction(same, up, median_scratch);
+  if (s_.trim_deg > 0.0) {
+    const double cos_trim = std::cos(s_.trim_deg * 3.14159265358979 / 180.0);
+    Vec3 sum = Vec3::Zero();
+    // Each step weighted by the size of the forward component its rule found
+    // (StepDirection::strength): a weak stride's direction is mostly noise.
+    for (std::size_t i = 0; i < same.size(); ++i) {
+      const double weight = rule.weight_by_strength ? same_w[i] : 1.0;
+      if (same[i].dot(axis) >= cos_trim) sum += weight * same[i];
+    }
+    sum -= sum.dot(up) * up;
+    if (sum.norm() > 1e-9) axis = sum.normalized();
+  }
+  return axis;
+}
+
+// The sign: majority of the last sign_steps valid steps of either leg (device frames differ
+// between the legs by the limb's rotation, far less than 90 deg), so that a real reversal
+// (walking backward) is followed within three steps while up to two flips in a row are voted out.
+Vec3 StrideDirectionFilter::signed_by_vote(Vec3 axis) const {
+  int vote = 0, voters = 0;
+  for (auto it = state_.done.rbegin(); it != state_.done.rend() && voters < s_.sign_steps; ++it) {
+    if (!it->valid) continue;
+    vote += it->local.dot(axis) >= 0.0 ? 1 : -1;
+    ++voters;
+  }
+  return vote < 0 ? Vec3(-axis) : axis;
+}
+
+// 1-sigma of the local direction: the median angle of the filtered steps from the result,
+// scaled so that ~68% of the errors fall within it (docs/global.md, "Honest sigma"): the
+// filter's output errs mostly by what its steps disagree on.
+double StrideDirectionFilter::local_sigma(const Vec3& axis, const PlacementRule& rule) {
+  spread_scratch.clear();
+  for (const auto& v : same)
+    spread_scratch.push_back(std::acos(std::clamp(std::abs(v.dot(axis)), 0.0, 1.0)) / kPi * 180.0);
+  if (spread_scratch.empty()) return s_.sigma_floor_deg;
+  auto mid = spread_scratch.begin() + static_cast<std::ptrdiff_t>(spread_scratch.size() / 2);
+  std::nth_element(spread_scratch.begin(), mid, spread_scratch.end());
+  const double k = rule.sigma_per_spread > 0.0 ? rule.sigma_per_spread : s_.sigma_per_spread;
+  return std::max(s_.sigma_floor_deg, k * *mid);
+}
+
+// Palm prior: a phone held in the palm is looked at, so it is mostly held square to the walk,
+// one of its screen axes (+-y portrait, +-x landscape) near the walking direction. Pull the
+// estimate toward the walk's levelled screen axis when it lies within the gate, but only
+//  - while this walk's estimates sit near that axis: the median signed angle of the last
+//    palm_axis_hold_steps estimates from it is within palm_axis_hold_deg (a phone held 15 deg
+//    or more off square gives estimates that far off, and keeps them), or within what an
+//    unseen error of the vertical could turn them by (palm_axis_tilt_deg x their median
+//    tilt sensitivity: a phone that bounces with the body);
+//  - by less in turns (the axis leads the walk there): the weight fades to 0 at
+//    palm_axis_turn_rate.
+// The sign stays the estimate's (walking backward still reverses it). docs/accuracy.md,
+// "Palm screen-axis prior".
+Vec3 StrideDirectionFilter::apply_axis_prior(const Vec3& axis, const Vec3& gravity_dir) {
+  const LocalDirectionSettings& ls = s_;
+  if (ls.palm_axis_prior <= 0.0) return axis;
+  // Per screen-axis pair (y: portrait, x: landscape), its levelled axis on the estimate's side
+  // and the estimate's signed angle from it (deg).
+  struct Pair {
+    Vec3 axis = Vec3::Zero();
+    double dot = -2.0;
+    double off_deg = 0.0;
+    bool level = false;
+  };
+  Pair pairs[2];
+  for (int k = 0; k < 2; ++k) {
+    const Vec3 a = k == 0 ? Vec3::UnitY() : Vec3::UnitX();
+    Vec3 h = a - a.dot(gravity_dir) * gravity_dir;
+    if (h.norm() < 0.3) continue;  // this axis points mostly up or down
+    h.normalize();
+    if (h.dot(axis) < 0.0) h = -h;
+    pairs[k] = {h, h.dot(axis), std::atan2(h.cross(axis).dot(gravity_dir), h.dot(axis)) * 180.0 / kPi, true};
+  }
+  if (!pairs[0].level && !pairs[1].level) return axis;  // the phone lies on its side
+  // The walk's pair: portrait (y), unless the last palm_axis_hold_steps estimates were
+  // mostly nearer the x pair (a phone held landscape). Not this estimate's nearest pair: an
+  // estimate that wanders past 45 deg would be pulled onto the other pair, 90 deg off.
+  state_.axis_pairs.push_back(!pairs[1].level || (pairs[0].level && pairs[0].dot >= pairs[1].dot) ? 0 : 1);
+  int landscape = 0;
+  for (const int v : state_.axis_pairs) landscape += v;
+  // What the estimates cannot resolve: an error of the vertical turns them by up to
+  // palm_axis_tilt_deg x their sensitivity to it (docs/accuracy.md, "ms-ilc palm").
+  // (A non-finite or negative palm_axis_tilt_deg counts as 0: the evidence test alone.)
+  const double tilt_deg = std::isfinite(ls.palm_axis_tilt_deg) ? std::max(ls.palm_axis_tilt_deg, 0.0) : 0.0;
+  const double blur_deg = tilt_deg * median_of(state_.tilt_sensitivities);
+  const bool unresolved = blur_deg >= ls.palm_axis_gate_deg;
+  // Where the blur spans the gate the estimates cannot tell the pairs apart either (an
+  // estimate 50 deg off +y is nearer +-x): portrait, how a phone is held to walk with it.
+  const bool held_landscape =
+      !pairs[0].level || (!unresolved && pairs[1].level && state_.axis_pairs.full() &&
+                          2 * landscape > static_cast<int>(state_.axis_pairs.size()));
+  const Pair& best = pairs[held_landscape ? 1 : 0];
+  if (ls.palm_axis_hold_deg < ls.palm_axis_gate_deg) {
+    state_.axis_offsets_y.push_back(pairs[0].off_deg);
+    state_.axis_offsets_x.push_back(pairs[1].off_deg);
+    // An offset within the blur is no evidence of a phone held off square; where the blur
+    // spans the gate, no evidence can come.
+    if (!unresolved) {
+      // Until the ring is full the evidence is too little (and the walk's first estimates are
+      // still converging: waiting for half of it let a phone held 15 deg off through).
+      const RingBuffer<double>& offsets = held_landscape ? state_.axis_offsets_x : state_.axis_offsets_y;
+      if (!offsets.full()) return axis;
+      if (std::abs(median_of(offsets)) > std::max(ls.palm_axis_hold_deg, blur_deg)) return axis;
+    }
+  }
+  // Beyond the gate an estimate is not taken for the axis's, unless the blur spans the gate
+  // too: then an estimate 40-60 deg off is what a square phone's estimates look like, and the
+  // walk's pair axis on the estimate's side takes it (docs/accuracy.md, "ms-ilc palm").
+  if (!unresolved && best.dot < std::cos(ls.palm_axis_gate_deg * kPi / 180.0)) return axis;
+  double w = ls.palm_axis_prior;
+  if (ls.palm_axis_turn_rate > 0.0)
+    w *= std::clamp(1.0 - state_.turn_rate / ls.palm_axis_turn_rate, 0.0, 1.0);
+  if (w <= 0.0) return axis;
+  const Vec3 m = (1.0 - w) * axis + w * best.axis;
+  return m.norm() > 1e-9 ? Vec3(m.normalized()) : axis;
+}
+
+// A stride whose forward signal is a small fraction of the walk's recent median (same
+// placement: the rules' strengths have different units) carries no direction: the walker is
+// slowing, stopping or starting. Every stride's strength enters the median, weak ones too, so
+// that a walk that goes on more softly is followed after a while.
+bool StrideDirectionFilter::weak_stride(const StepDirection& dir, Placement where) {
+  const double f = s_.min_relative_strength;
+  if (!(f > 0.0)) return false;
+  if (where != state_.strengths_placement) {
+    state_.strengths.clear();
+    state_.strengths_placement = where;
+  }
+  const auto enough = static_cast<std::size_t>(std::max(s_.min_strength_steps, 1));
+  const bool weak = state_.strengths.size() >= enough && dir.strength < f * median_of(state_.strengths);
+  state_.strengths.push_back(dir.strength);
+  return weak;
+}
+
+// The median of a ring's values (0 when empty), in offset_scratch (capacity reserved).
+double StrideDirectionFilter::median_of(const RingBuffer<double>& values) {
+  if (values.empty()) return 0.0;
+  offset_scratch.assign(values.begin(), values.end());
+  const auto mid = offset_scratch.begin() + static_cast<std::ptrdiff_t>(offset_scratch.size() / 2);
+  std::nth_element(offset_scratch.begin(), mid, offset_scratch.end());
+  return *mid;
+}
+
+// Turn lead in the palm: the phone is held ahead of the body's vertical axis (by r), so while
+// the walker turns at w it also moves sideways, at w r against the walking speed v: its own
+// direction of travel is the filtered (stride-long, turn-blind) estimate turned toward the
+// turn by atan(w r / v). r / v = palm_turn_lead (s); w = the stride's yaw rate, centred on
+// the step (docs/accuracy.md, "Turn lead in the palm").
+Vec3 StrideDirectionFilter::apply_turn_lead(const Vec3& axis, const Vec3& gravity_dir) const {
+  const double k = s_.palm_turn_lead;
+  if (k == 0.0) return axis;
+  return Eigen::AngleAxisd(std::atan(k * state_.yaw_rate), gravity_dir) * axis;
+}
+
+}  // namespace walkcompass
