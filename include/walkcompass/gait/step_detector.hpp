@@ -8,9 +8,26 @@
 
 #include <optional>
 
-#include "walkcompass/settings.hpp"
 
 namespace walkcompass {
+
+/// Heel-strike detection (paper section 4.1 "Heel Strike is an Anchor Point").
+struct StepDetectorSettings {
+  double lowpass_hz = 3.0;        ///< Hz, low-pass of the anchor signal before peak picking
+  double min_interval = 0.28;     ///< s, shortest time between two heel strikes
+  /// s, a strike is held this long after min_interval, so that a larger peak that follows within
+  /// min_interval can still replace it
+  double confirm_delay = 0.15;
+  double max_interval = 1.6;      ///< s, longer than this without a peak: walk interrupted
+  double min_prominence = 0.6;    ///< m/s^2, smallest peak height above the preceding trough
+  double relative_threshold = 0.35;  ///< fraction of the running peak height a peak must reach
+  double peak_memory = 4.0;       ///< s, time constant of the running peak height
+  /// The anchor signal: false = acceleration along gravity (palm, swing, ear: paper 4.2.1);
+  /// true = sum of the three accelerometer axes (pocket, paper 4.1). Chosen by placement unless
+  /// `force_anchor` is set.
+  bool sum_of_axes = false;
+  bool force_anchor = false;
+};
 
 struct HeelStrike {
   double t = 0.0;           ///< s, time of the impact

@@ -15,9 +15,156 @@
 
 #include "walkcompass/local/forward_template.hpp"
 #include "walkcompass/local/step_window.hpp"
-#include "walkcompass/settings.hpp"
+#include "walkcompass/types.hpp"
 
 namespace walkcompass {
+
+/// Which rules the local direction estimator follows.
+enum class LdeMethod {
+  /// The paper's rules as written (section 4.2): look back from each heel strike to the sign
+  /// change, take the window around the maximum deceleration before the strike, reverse the sign.
+  paper,
+  /// Corrected from the human-walk analysis: a stride-long matched filter of the horizontal,
+  /// de-rotated acceleration against the forward-acceleration profile measured by HWA.
+  hwa,
+};
+
+/// The per-step rule of the HWA method, chosen per placement by the human-walk analysis.
+enum class StepRule {
+  template_match,       ///< matched filter against the placement's forward profile
+  vertical_covariance,  ///< horizontal acceleration that co-varies with the lagged vertical
+  axis_sign,            ///< principal horizontal axis, signed by the vertical covariance
+  best_of_pocket_templates,  ///< front- and back-pocket profiles, the stronger match wins
+};
+
+struct PlacementRule {
+  StepRule rule = StepRule::vertical_covariance;
+  double lag = 0.1;  ///< step periods, lag of the vertical signal (covariance rules)
+  /// Median filter over this many recent steps (paper: "passed through a median filter").
+  int median_steps = 5;
+  /// true: the median takes steps of both legs (the phone does not move with a limb: palm);
+  /// false: only steps of the same leg, whose limb phase matches (pocket, swing, ear).
+  bool both_legs = false;
+  /// Weight each step of the trimmed mean by its rule's strength (the size of the forward
+  /// component found): docs/accuracy.md, "Strength-weighted mean" (palm only: elsewhere it did
+  /// not help on both users, and at the ear it slowed the simulated U-turn).
+  bool weight_by_strength = false;
+  /// deg: a stride whose two steps, matched on their own against the step-periodic profile
+  /// (template_match), point further apart than this gives no estimate of its own
+  /// (kStepStepsDisagree; its output is the median of the previous ones). Where the phone rides
+  /// on the body's midline (ear) the two steps of a stride move it alike, so what differs
+  /// between them is not gait: a change of speed (slowing into and out of a U-turn), a jerk.
+  /// Not for a phone on one limb (pocket, swing), whose two steps differ by nature. 90 = the
+  /// two in opposite half-planes; >= 180 = no test. docs/accuracy.md, "Steps that disagree".
+  double max_step_disagreement_deg = 180.0;
+  /// The 1-sigma's factor on the spread of the filtered steps for this placement (see
+  /// LocalDirectionSettings::sigma_per_spread); 0 = that general one.
+  double sigma_per_spread = 0.0;
+};
+
+/// Local walking direction (paper section 4.2).
+struct LocalDirectionSettings {
+  LdeMethod method = LdeMethod::hwa;
+  // HWA: per-step median error on Guillaume's traces (Thibaud in brackets), docs/hwa.md.
+  /// 21 deg (23). Its sigma factor 0.73: with the screen-axis prior and the turn lead the palm's
+  /// output errs far less than its 21 steps scatter (Guillaume's palm: 68% within sigma at 0.73;
+  /// Thibaud's 70%; docs/global.md, "Honest sigma")
+  PlacementRule palm{.rule = StepRule::vertical_covariance,
+                     .lag = 0.15,
+                     .median_steps = 21,
+                     .both_legs = true,
+                     .weight_by_strength = true,
+                     .sigma_per_spread = 0.73};
+  PlacementRule pocket{.rule = StepRule::best_of_pocket_templates, .lag = 0.0};
+  PlacementRule swing{.rule = StepRule::axis_sign, .lag = -0.1};           ///< 12 deg (12)
+  PlacementRule ear{.rule = StepRule::template_match, .lag = 0.0, .max_step_disagreement_deg = 90.0};  ///< 21 deg (13)
+  PlacementRule unknown{};  ///< the defaults
+  [[nodiscard]] const PlacementRule& rule_for(Placement p) const noexcept {
+    switch (p) {
+      case Placement::palm: return palm;
+      case Placement::pocket: return pocket;
+      case Placement::swing: return swing;
+      case Placement::ear: return ear;
+      case Placement::unknown: break;
+    }
+    return unknown;
+  }
+  double segment_lowpass_hz = 5.0;   ///< Hz, low-pass of the extracted segment (paper mode)
+  double paper_half_window = 0.05;   ///< s, half-width of the window around t_x (paper mode)
+  int warmup_steps = 2;              ///< steps before the first estimate is output
+  double trim_deg = 30.0;  ///< deg, steps further than this from the median are left out of the mean
+  /// steps (either leg) whose majority sets the sign (odd): 5 follows walking backward within
+  /// 3 steps; against 3 it cut the sign flips on both Inria users in every placement
+  /// (docs/accuracy.md, "Sign vote")
+  int sign_steps = 5;
+  /// rad/s: a stride turning faster than this about the vertical gives no estimate of its own
+  /// (its output is the median of the previous ones); 45 deg/s as the corpus' validity rule
+  double max_turn_rate = 0.785;
+  /// Re-level each stride window by its mean acceleration (over a stride the body returns to
+  /// the same state, so a horizontal mean is the attitude filter's tilt error): docs/accuracy.md
+  bool relevel_stride = true;
+  /// 0..1, pull of a palm estimate toward the nearest levelled screen axis (+-x, +-y) of the
+  /// phone: a phone held in the palm is looked at, and then mostly held square to the walk.
+  /// 1 = take the axis, 0 = no prior. The pull applies only where this walk's own estimates
+  /// say the phone is held square (palm_axis_hold_deg) and fades in turns
+  /// (palm_axis_turn_rate); the sign stays the estimate's (docs/accuracy.md, "Palm screen-axis
+  /// prior"). Inria palm 12.7 -> 11.8 deg, straight rows 9.2 -> 7.2 deg.
+  double palm_axis_prior = 1.0;
+  /// deg, beyond this from the walk's screen axis: no pull (unless palm_axis_tilt_deg x the
+  /// sensitivity spans it: then the estimates cannot resolve even this)
+  double palm_axis_gate_deg = 40.0;
+  /// rad/s: the pull fades linearly to 0 at this turn rate of the stride about the vertical;
+  /// 0 = no fading. Off since palm_turn_lead models why the axis and the walk part in a turn
+  /// (with the lead, fading at 0.5 rad/s: Inria palm 8.8 / 6.7 deg on Guillaume / Thibaud, without
+  /// 8.6 / 6.7; straight rows 7.1 / 7.2 against 6.6 / 7.1)
+  double palm_axis_turn_rate = 0.0;
+  /// s: in the palm the output is the phone's own direction of travel, which in a turn leads
+  /// the filtered estimate by atan(palm_turn_lead x yaw rate) toward the turn (the phone is held
+  /// r ahead of the body's vertical axis: lever arm r / walking speed). Fitted on Guillaume's
+  /// Inria palm walks (0.4 / 0.5 / 0.6 / 0.7 s: median 9.0 / 8.8 / 8.8 / 8.9 deg, 0: 10.8),
+  /// checked on Thibaud's (6.9 / 6.7 / 7.2 / 8.0, 0: 12.4); docs/accuracy.md, "Turn lead in the
+  /// palm". 0 = the estimate as filtered (the body's direction in a turn, not the phone's)
+  double palm_turn_lead = 0.5;
+  /// deg: the pull applies only while the median signed angle of the last palm_axis_hold_steps
+  /// palm estimates (before the pull) from their nearest screen axis is within this, so a phone
+  /// held further off square keeps its own estimate; >= palm_axis_gate_deg: no such test
+  double palm_axis_hold_deg = 10.0;
+  /// steps (1..256) of that median; the pull waits until all of them are in
+  int palm_axis_hold_steps = 40;
+  /// deg, error of the levelled frame's vertical the palm's direction rule cannot see (an
+  /// accelerometer bias, a hand that rocks with the bounce): it turns the estimate by up to this
+  /// x the rule's tilt sensitivity (StepDirection::tilt_sensitivity, median of the last
+  /// palm_axis_hold_steps). So the walk's offset from the screen axis says "held off square"
+  /// only beyond max(palm_axis_hold_deg, this x sensitivity), and where this x sensitivity
+  /// reaches palm_axis_gate_deg the estimate cannot resolve the axis at all: the pull applies
+  /// without waiting for the evidence, with no gate, to the portrait axis (the estimates cannot
+  /// tell the pairs apart either; session 10). 15: twice the ~7 deg that the ms-ilc phones'
+  /// vertical is off (shifting their x acceleration by 1.0-1.3 m/s^2 brings their estimates
+  /// onto the walk); ms-ilc heading 25.0 -> 14.6 deg (session 9), -> 11.3 (no gate, portrait),
+  /// Inria palm 7.6 -> 7.7. The price: a phone that bounces so and is held 15 deg off square is
+  /// taken for square, and one that bounces more and is held landscape for portrait. 0 = the
+  /// evidence test alone (docs/accuracy.md, "ms-ilc palm")
+  double palm_axis_tilt_deg = 15.0;
+  /// 1-sigma of an estimate = sigma_per_spread x the median angle (deg) of the filtered steps
+  /// from it, at least sigma_floor_deg (StepEvent::local_sigma_deg; docs/global.md)
+  double sigma_per_spread = 1.56;
+  double sigma_floor_deg = 5.0;  ///< deg
+  /// A stride whose forward signal (StepDirection::strength) is below this fraction of the
+  /// median of the walk's last 40 (same placement) gives no direction of its own: it neither
+  /// votes on the sign nor enters the median (kStepWeak), as a turning stride. Where the walker
+  /// slows to a stop and starts again (the ms-ilc surveyors at their waypoints) the strength
+  /// falls 5-40 times and the direction is noise; the sign then flipped for 5-8 steps. Chosen on
+  /// half of ms-ilc (B1 + F1, heading p90 with 0 / 0.15 / 0.25 / 0.35 / 0.5: 91.1 / 58.8 / 54.2 /
+  /// 52.6 / 51.1 deg: the knee), checked on the other half (68.5 / 65.1 / 62.9 / 59.5 / 58.0);
+  /// Inria with the placement given unchanged within 0.2 deg (docs/accuracy.md, "ms-ilc palm").
+  /// 0 = off
+  double min_relative_strength = 0.25;
+  /// steps (1..256) whose strengths form that median (the same span as palm_axis_hold_steps),
+  /// and steps of the walk (same placement) before any stride is judged weak
+  int strength_steps = 40;
+  int min_strength_steps = 5;
+  int turn_holdoff_steps = 0;  ///< steps after such a stride that give no estimate either (2 cost 1-2 deg on inria)
+};
 
 struct StepDirection {
   Vec3 world = Vec3::Zero();  ///< unit horizontal direction in the levelled frame
