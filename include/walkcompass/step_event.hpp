@@ -15,7 +15,7 @@ enum StepFlags : std::uint32_t {
   kStepWarmingUp = 1u << 0,       ///< fewer steps than needed for a first estimate
   kStepNoGyroscope = 1u << 1,     ///< no gyroscope samples: no de-rotation (degraded)
   kStepGapReset = 1u << 2,        ///< state was reset by a sensor gap just before this step
-  kStepIrregularGait = 1u << 3,   ///< step interval far from the recent cadence
+  // 1u << 3: reserved (never set; kept free so that the C API's bit values stay stable)
   kStepTurning = 1u << 4,         ///< turning faster than max_turn_rate: not used in the median
   kStepIncomplete = 1u << 5,      ///< the stride around the strike is incomplete (end, gap)
   /// the stride's two steps point apart (PlacementRule::max_step_disagreement_deg):

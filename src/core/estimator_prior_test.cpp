@@ -52,11 +52,10 @@ TEST(PalmAxisPrior, OnByDefaultWithTheEvidenceTest) {
   EXPECT_LT(s.palm_axis_hold_deg, s.palm_axis_gate_deg);  // the walk's own evidence is consulted
 }
 
-// Without the evidence test and the fading in turns: the plain pull of session 2.
+// Without the evidence test: the plain pull.
 EstimatorSettings unconditional(double prior) {
   EstimatorSettings s = palm_settings(prior);
   s.local.palm_axis_hold_deg = s.local.palm_axis_gate_deg;
-  s.local.palm_axis_turn_rate = 0.0;
   return s;
 }
 

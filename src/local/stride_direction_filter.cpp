@@ -81,17 +81,7 @@ StrideEstimate StrideDirectionFilter::update(const StepWindow& w, Placement plac
 // returns to the same phase, so the rotation between its ends is the body's turn.
 bool StrideDirectionFilter::turning(double yaw_rate) {
   state_.yaw_rate = yaw_rate;
-  state_.turn_rate = std::abs(yaw_rate);
-  if (state_.turn_rate > s_.max_turn_rate) {
-    state_.turn_holdoff = s_.turn_holdoff_steps;
-    return true;
-  }
-  if (state_.turn_holdoff > 0) {
-    // The strides just after a sharp turn still carry it (speed and heading changing).
-    --state_.turn_holdoff;
-    return true;
-  }
-  return false;
+  return std::abs(yaw_rate) > s_.max_turn_rate;
 }
 
 // The raw direction of one stride by the method's per-step rule (levelled frame).
@@ -210,13 +200,11 @@ double StrideDirectionFilter::local_sigma(const Vec3& axis, const PlacementRule&
 // Palm prior: a phone held in the palm is looked at, so it is mostly held square to the walk,
 // one of its screen axes (+-y portrait, +-x landscape) near the walking direction. Pull the
 // estimate toward the walk's levelled screen axis when it lies within the gate, but only
-//  - while this walk's estimates sit near that axis: the median signed angle of the last
-//    palm_axis_hold_steps estimates from it is within palm_axis_hold_deg (a phone held 15 deg
-//    or more off square gives estimates that far off, and keeps them), or within what an
-//    unseen error of the vertical could turn them by (palm_axis_tilt_deg x their median
-//    tilt sensitivity: a phone that bounces with the body);
-//  - by less in turns (the axis leads the walk there): the weight fades to 0 at
-//    palm_axis_turn_rate.
+// while this walk's estimates sit near that axis: the median signed angle of the last
+// palm_axis_hold_steps estimates from it is within palm_axis_hold_deg (a phone held 15 deg or
+// more off square gives estimates that far off, and keeps them), or within what an unseen error
+// of the vertical could turn them by (palm_axis_tilt_deg x their median tilt sensitivity: a
+// phone that bounces with the body).
 // The sign stays the estimate's (walking backward still reverses it). docs/accuracy.md,
 // "Palm screen-axis prior".
 Vec3 StrideDirectionFilter::apply_axis_prior(const Vec3& axis, const Vec3& gravity_dir) {
@@ -275,10 +263,7 @@ Vec3 StrideDirectionFilter::apply_axis_prior(const Vec3& axis, const Vec3& gravi
   // too: then an estimate 40-60 deg off is what a square phone's estimates look like, and the
   // walk's pair axis on the estimate's side takes it (docs/accuracy.md, "ms-ilc palm").
   if (!unresolved && best.dot < std::cos(ls.palm_axis_gate_deg * kPi / 180.0)) return axis;
-  double w = ls.palm_axis_prior;
-  if (ls.palm_axis_turn_rate > 0.0)
-    w *= std::clamp(1.0 - state_.turn_rate / ls.palm_axis_turn_rate, 0.0, 1.0);
-  if (w <= 0.0) return axis;
+  const double w = ls.palm_axis_prior;
   const Vec3 m = (1.0 - w) * axis + w * best.axis;
   return m.norm() > 1e-9 ? Vec3(m.normalized()) : axis;
 }

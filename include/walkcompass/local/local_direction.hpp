@@ -106,18 +106,12 @@ struct LocalDirectionSettings {
   /// 0..1, pull of a palm estimate toward the nearest levelled screen axis (+-x, +-y) of the
   /// phone: a phone held in the palm is looked at, and then mostly held square to the walk.
   /// 1 = take the axis, 0 = no prior. The pull applies only where this walk's own estimates
-  /// say the phone is held square (palm_axis_hold_deg) and fades in turns
-  /// (palm_axis_turn_rate); the sign stays the estimate's (docs/accuracy.md, "Palm screen-axis
+  /// say the phone is held square (palm_axis_hold_deg); the sign stays the estimate's (docs/accuracy.md, "Palm screen-axis
   /// prior"). Inria palm 12.7 -> 11.8 deg, straight rows 9.2 -> 7.2 deg.
   double palm_axis_prior = 1.0;
   /// deg, beyond this from the walk's screen axis: no pull (unless palm_axis_tilt_deg x the
   /// sensitivity spans it: then the estimates cannot resolve even this)
   double palm_axis_gate_deg = 40.0;
-  /// rad/s: the pull fades linearly to 0 at this turn rate of the stride about the vertical;
-  /// 0 = no fading. Off since palm_turn_lead models why the axis and the walk part in a turn
-  /// (with the lead, fading at 0.5 rad/s: Inria palm 8.8 / 6.7 deg on Guillaume / Thibaud, without
-  /// 8.6 / 6.7; straight rows 7.1 / 7.2 against 6.6 / 7.1)
-  double palm_axis_turn_rate = 0.0;
   /// s: in the palm the output is the phone's own direction of travel, which in a turn leads
   /// the filtered estimate by atan(palm_turn_lead x yaw rate) toward the turn (the phone is held
   /// r ahead of the body's vertical axis: lever arm r / walking speed). Fitted on Guillaume's
@@ -163,13 +157,11 @@ struct LocalDirectionSettings {
   /// and steps of the walk (same placement) before any stride is judged weak
   int strength_steps = 40;
   int min_strength_steps = 5;
-  int turn_holdoff_steps = 0;  ///< steps after such a stride that give no estimate either (2 cost 1-2 deg on inria)
 };
 
 struct StepDirection {
   Vec3 world = Vec3::Zero();  ///< unit horizontal direction in the levelled frame
   double strength = 0.0;      ///< m/s^2, size of the forward component found
-  double lateral = 0.0;       ///< m/s^2, size of the orthogonal component (quality)
   /// Cosine of the angle between the directions the stride's two steps give on their own
   /// (matched-filter rules, whose profile is step-periodic: both steps should agree); 1 where
   /// the rule does not measure it. Used by PlacementRule::max_step_disagreement_deg.

@@ -61,11 +61,9 @@ class StrideDirectionFilter {
     // placement: the walk's typical forward signal (min_relative_strength).
     RingBuffer<double> strengths;
     Placement strengths_placement = Placement::unknown;
-    double turn_rate = 0.0;  // rad/s, |yaw rate| of the last complete stride
-    double yaw_rate = 0.0;   // rad/s, the same signed (counter-clockwise seen from above)
+    double yaw_rate = 0.0;  // rad/s, of the last complete stride (counter-clockwise from above)
     std::optional<Vec3> previous_world;  // last raw direction, levelled frame (paper method)
     int estimates = 0;                   // valid steps so far
-    int turn_holdoff = 0;                // steps still to skip after a sharp turn
   };
 
   bool turning(double yaw_rate);
