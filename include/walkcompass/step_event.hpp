@@ -42,7 +42,7 @@ struct StepEvent {
   double step_period = 0.0;          ///< s, current cadence estimate (time between heel strikes)
   double impact = 0.0;               ///< m/s^2, height of the heel-strike peak
   std::uint32_t flags = kStepNone;
-  // Filled by the global direction estimator (issue 3); empty here.
+  // Filled by the global direction estimator (paper section 4.3); empty without a magnetometer.
   std::optional<double> heading_deg;
   std::optional<double> heading_sigma_deg;
   std::optional<double> compass_heading_deg;

@@ -163,9 +163,9 @@ struct Estimator::Impl {
   }
 
   double anchor_value(const Vec3& a, const Vec3& up, Placement p) const {
-    // The paper anchors pocket steps on the sum of the axes (kept for LdeMethod::paper); on
-    // oxford-steps the acceleration along gravity finds them better (F1 0.98 against 0.87), so
-    // the HWA method uses it everywhere.
+    // The paper anchors pocket steps on the sum of the axes (kept for LdeMethod::paper); the
+    // acceleration along gravity finds them better, so the HWA method uses it everywhere
+    // (docs/research/constants-local.md, "Step detector").
     const bool sum = settings.steps.force_anchor
                          ? settings.steps.sum_of_axes
                          : (settings.local.method == LdeMethod::paper && p == Placement::pocket);
@@ -310,8 +310,8 @@ struct Estimator::Impl {
   // Over one stride the body returns to the same state, so the stride's mean acceleration is
   // zero: a mean left in the levelled frame is the attitude filter's tilt error (a linear
   // acceleration it took for gravity). Rotate the window (and the heel-strike orientation) so
-  // that the mean points along gravity. Small, consistent gains on both Inria users
-  // (docs/accuracy.md, "Stride re-levelling"). Returns the rotation, if any.
+  // that the mean points along gravity (docs/accuracy.md, "Stride re-levelling"). Returns the
+  // rotation, if any.
   //
   // The window's samples are rotated (into relevel_scratch) only when an observer will see it.
   // Otherwise the rotation goes to the direction rules with the window (StepWindow::levelling),
@@ -365,7 +365,7 @@ struct Estimator::Impl {
 
   // Degraded mode (no gyroscope): the levelled frame's yaw then turns with the phone instead of
   // staying put, so a north carried over seconds in it (complementary, fusion, imt) is
-  // meaningless (~85 deg median error on inria: docs/bad-input.md), while the compass, averaged
+  // meaningless (docs/bad-input.md), while the compass, averaged
   // over 1 s, still holds. The heading falls back to the compass, said by north_source.
   void without_gyroscope(GlobalHeading& h, const Vec3& walk_level, const Quat& q_at_t,
                          std::optional<double> local_sigma_deg) const {

@@ -136,8 +136,8 @@ TEST(PalmAxisPrior, BeyondTheGateTooWhereTheBlurSpansIt) {
   // Held square, a bias of 2.5 m/s^2 across the phone: the estimate alone sits ~60 deg off +y,
   // beyond the 40 deg gate and nearer +-x than +-y. An offset that large is still what a square
   // phone's estimates look like here, so the default takes the portrait axis (ms-ilc: a fifth of
-  // the events sat 20-60 deg off +y). Before session 10 the gate left it (and a pair chosen by
-  // the estimates would have been landscape, 90 deg off).
+  // the events sat 20-60 deg off +y). With the gate alone it would stay (and a pair chosen by
+  // the estimates would be landscape, 90 deg off).
   const Trace trace = very_bouncing_palm_walk(0.0, -2.5);
   const Result free = run(trace, palm_settings(0.0));
   const Result by_default = run(trace, palm_settings(1.0));

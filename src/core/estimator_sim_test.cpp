@@ -1,5 +1,5 @@
 // The estimator on simulated walks with exact truth: convergence after a U-turn and the sign when
-// walking backward (issue 2 targets), every placement, phone at a random orientation.
+// walking backward (the accuracy targets of docs/accuracy.md), every placement, phone at a random orientation.
 #include <gtest/gtest.h>
 
 #include <algorithm>

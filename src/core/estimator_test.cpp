@@ -1,5 +1,5 @@
-// The streaming core end to end: on the committed real fixtures (out of sample: Thibaud's walks,
-// the constants were fitted on Guillaume's) and on stream-handling cases.
+// The streaming core end to end: on the committed real fixtures (out of sample: the check user's
+// walks, the constants were fitted on the other's) and on stream-handling cases.
 #include "walkcompass/estimator.hpp"
 
 #include <gtest/gtest.h>

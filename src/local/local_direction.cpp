@@ -106,8 +106,8 @@ std::array<std::optional<StepDirection>, N> hwa_step_directions(
     r.world = Vec3(d[k].x(), d[k].y(), 0.0).normalized();
     // The profile repeats at every step (each heel strike anchors one: paper section 4.1), so
     // the stride's two steps should point the same way.
-    // (Compared with each other rather than with their sum: against the sum, a stride whose
-    // steps pull apart passes more often, and on Inria that kept more flips: docs/accuracy.md.)
+    // (Compared with each other rather than with their sum, which lets more strides whose steps
+    // pull apart pass: docs/research/constants-local.md.)
     const Eigen::Vector2d& a = steps[k][0];
     const Eigen::Vector2d& b = steps[k][1];
     if (a.norm() > 0.0 && b.norm() > 0.0) r.step_agreement = a.dot(b) / (a.norm() * b.norm());

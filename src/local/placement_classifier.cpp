@@ -90,9 +90,8 @@ PlacementDecision PlacementClassifier::decide(const PlacementFeatures& f,
   // Nearest centroid in a normalised feature space: |up_z| (screen facing up: palm), |up_y| (phone
   // upright: pocket, ear), ln(gyroscope RMS) (limb rotation: swing > pocket > ear > palm) and
   // ln(acceleration RMS / heel-strike peak) (how much of the motion is impact). Centroids and the
-  // pooled within-class spread were measured on Guillaume's Inria traces (features at every step
-  // after the first 6 s); on Thibaud's the agreement per step is palm 100%, pocket 99%, swing 100%,
-  // ear 58% (docs/accuracy.md). Without a gyroscope the rotation feature is left out.
+  // pooled within-class spread were measured on motion-capture traces (fit and check:
+  // docs/research/constants-local.md). Without a gyroscope the rotation feature is left out.
   struct Centroid {
     Placement placement;
     double f[4];

@@ -10,24 +10,12 @@
 
 #include "walkcompass/step_event.hpp"
 
+#include "local/synthetic_stride.hpp"
+
 namespace walkcompass {
 namespace {
 
-constexpr double kPi = std::numbers::pi;
-constexpr double kDeg = kPi / 180.0;
-// 128 Hz, 0.5 s steps (64 samples), heel strike at t = 8 s.
-constexpr double kDt = 1.0 / 128.0;
-constexpr double kPeriod = 0.5;
-constexpr double kStrike = 8.0;
-constexpr int kPerStep = 64;
-
-Vec3 horizontal(double heading_deg) {
-  return Vec3(std::cos(heading_deg * kDeg), std::sin(heading_deg * kDeg), 0.0);
-}
-
-double angle_deg(const Vec3& a, const Vec3& b) {
-  return std::atan2(a.cross(b).norm(), a.dot(b)) / kDeg;
-}
+using namespace synthetic;  // the timing and angle helpers of the synthetic windows
 
 // One stride [t - period, t + period) at the ear (matched filter against the ear's profile)
 // walking along `forward`, phone level (device frame = levelled frame).

@@ -11,7 +11,8 @@
 
 namespace walkcompass {
 
-/// Heel-strike detection (paper section 4.1 "Heel Strike is an Anchor Point").
+/// Heel-strike detection (paper section 4.1 "Heel Strike is an Anchor Point"). Values and what
+/// they were fitted on: docs/research/constants-local.md.
 struct StepDetectorSettings {
   double lowpass_hz = 3.0;        ///< Hz, low-pass of the anchor signal before peak picking
   double min_interval = 0.28;     ///< s, shortest time between two heel strikes
@@ -20,7 +21,7 @@ struct StepDetectorSettings {
   double confirm_delay = 0.15;
   double max_interval = 1.6;      ///< s, longer than this without a peak: walk interrupted
   double min_prominence = 0.6;    ///< m/s^2, smallest peak height above the preceding trough
-  double relative_threshold = 0.35;  ///< fraction of the running peak height a peak must reach
+  double relative_threshold = 0.35;  ///< 1, fraction of the running peak height a peak must reach
   double peak_memory = 4.0;       ///< s, time constant of the running peak height
   /// The anchor signal: false = acceleration along gravity (palm, swing, ear: paper 4.2.1);
   /// true = sum of the three accelerometer axes (pocket, paper 4.1). Chosen by placement unless

@@ -37,38 +37,36 @@ enum class StepRule {
   best_of_pocket_templates,  ///< front- and back-pocket profiles, the stronger match wins
 };
 
+/// How the HWA method reads and filters the steps of one placement. Values and what they were
+/// fitted on: docs/research/constants-local.md.
 struct PlacementRule {
   StepRule rule = StepRule::vertical_covariance;
   double lag = 0.1;  ///< step periods, lag of the vertical signal (covariance rules)
-  /// Median filter over this many recent steps (paper: "passed through a median filter").
+  /// steps, length of the median filter (paper: "passed through a median filter").
   int median_steps = 5;
   /// true: the median takes steps of both legs (the phone does not move with a limb: palm);
   /// false: only steps of the same leg, whose limb phase matches (pocket, swing, ear).
   bool both_legs = false;
   /// Weight each step of the trimmed mean by its rule's strength (the size of the forward
-  /// component found): docs/accuracy.md, "Strength-weighted mean" (palm only: elsewhere it did
-  /// not help on both users, and at the ear it slowed the simulated U-turn).
+  /// component found): a weak stride's direction is mostly noise (docs/accuracy.md,
+  /// "Strength-weighted mean").
   bool weight_by_strength = false;
   /// deg: a stride whose two steps, matched on their own against the step-periodic profile
   /// (template_match), point further apart than this gives no estimate of its own
-  /// (kStepStepsDisagree; its output is the median of the previous ones). Where the phone rides
-  /// on the body's midline (ear) the two steps of a stride move it alike, so what differs
-  /// between them is not gait: a change of speed (slowing into and out of a U-turn), a jerk.
-  /// Not for a phone on one limb (pocket, swing), whose two steps differ by nature. 90 = the
-  /// two in opposite half-planes; >= 180 = no test. docs/accuracy.md, "Steps that disagree".
+  /// (kStepStepsDisagree). On the body's midline (ear) the two steps of a stride move the phone
+  /// alike, so what differs between them is not gait but a change of speed or a jerk; not for a
+  /// phone on one limb (pocket, swing). >= 180: no test (docs/accuracy.md, "Steps that
+  /// disagree").
   double max_step_disagreement_deg = 180.0;
-  /// The 1-sigma's factor on the spread of the filtered steps for this placement (see
-  /// LocalDirectionSettings::sigma_per_spread); 0 = that general one.
+  /// 1, the 1-sigma's factor on the spread of the filtered steps for this placement;
+  /// 0: LocalDirectionSettings::sigma_per_spread.
   double sigma_per_spread = 0.0;
 };
 
-/// Local walking direction (paper section 4.2).
+/// Local walking direction (paper section 4.2). Every value, whether physical or fitted, and
+/// what it was fitted on: docs/research/constants-local.md.
 struct LocalDirectionSettings {
   LdeMethod method = LdeMethod::hwa;
-  // HWA: per-step median error on Guillaume's traces (Thibaud in brackets), docs/hwa.md.
-  /// 21 deg (23). Its sigma factor 0.73: with the screen-axis prior and the turn lead the palm's
-  /// output errs far less than its 21 steps scatter (Guillaume's palm: 68% within sigma at 0.73;
-  /// Thibaud's 70%; docs/global.md, "Honest sigma")
   PlacementRule palm{.rule = StepRule::vertical_covariance,
                      .lag = 0.15,
                      .median_steps = 21,
@@ -76,9 +74,9 @@ struct LocalDirectionSettings {
                      .weight_by_strength = true,
                      .sigma_per_spread = 0.73};
   PlacementRule pocket{.rule = StepRule::best_of_pocket_templates, .lag = 0.0};
-  PlacementRule swing{.rule = StepRule::axis_sign, .lag = -0.1};           ///< 12 deg (12)
-  PlacementRule ear{.rule = StepRule::template_match, .lag = 0.0, .max_step_disagreement_deg = 90.0};  ///< 21 deg (13)
-  PlacementRule unknown{};  ///< the defaults
+  PlacementRule swing{.rule = StepRule::axis_sign, .lag = -0.1};
+  PlacementRule ear{.rule = StepRule::template_match, .lag = 0.0, .max_step_disagreement_deg = 90.0};
+  PlacementRule unknown{};  ///< the defaults of PlacementRule
   [[nodiscard]] const PlacementRule& rule_for(Placement p) const noexcept {
     switch (p) {
       case Placement::palm: return palm;
@@ -89,73 +87,61 @@ struct LocalDirectionSettings {
     }
     return unknown;
   }
-  double segment_lowpass_hz = 5.0;   ///< Hz, low-pass of the extracted segment (paper mode)
-  double paper_half_window = 0.05;   ///< s, half-width of the window around t_x (paper mode)
+  double segment_lowpass_hz = 5.0;   ///< Hz, low-pass of the extracted segment (paper method)
+  double paper_half_window = 0.05;   ///< s, half-width of the window around t_x (paper method)
   int warmup_steps = 2;              ///< steps before the first estimate is output
   double trim_deg = 30.0;  ///< deg, steps further than this from the median are left out of the mean
-  /// steps (either leg) whose majority sets the sign (odd): 5 follows walking backward within
-  /// 3 steps; against 3 it cut the sign flips on both Inria users in every placement
-  /// (docs/accuracy.md, "Sign vote")
+  /// steps (either leg) whose majority sets the sign (odd): 5 follows walking backward within 3
+  /// steps (docs/accuracy.md, "Sign vote").
   int sign_steps = 5;
   /// rad/s: a stride turning faster than this about the vertical gives no estimate of its own
-  /// (its output is the median of the previous ones); 45 deg/s as the corpus' validity rule
+  /// (its output is the median of the previous ones); 45 deg/s, the corpus' validity rule.
   double max_turn_rate = 0.785;
-  /// Re-level each stride window by its mean acceleration (over a stride the body returns to
-  /// the same state, so a horizontal mean is the attitude filter's tilt error): docs/accuracy.md
+  /// Re-level each stride window by its mean acceleration: over a stride the body returns to the
+  /// same state, so a horizontal mean is the attitude filter's tilt error (docs/accuracy.md,
+  /// "Stride re-levelling").
   bool relevel_stride = true;
-  /// 0..1, pull of a palm estimate toward the nearest levelled screen axis (+-x, +-y) of the
-  /// phone: a phone held in the palm is looked at, and then mostly held square to the walk.
-  /// 1 = take the axis, 0 = no prior. The pull applies only where this walk's own estimates
-  /// say the phone is held square (palm_axis_hold_deg); the sign stays the estimate's (docs/accuracy.md, "Palm screen-axis
-  /// prior"). Inria palm 12.7 -> 11.8 deg, straight rows 9.2 -> 7.2 deg.
+  /// 0..1, pull of a palm estimate toward the walk's levelled screen axis (+-y portrait, +-x
+  /// landscape): a phone held in the palm is looked at, and then mostly held square to the walk.
+  /// 1 = take the axis, 0 = no prior. Applies only where the walk's own estimates say the phone
+  /// is held square (palm_axis_hold_deg); the sign stays the estimate's (docs/accuracy.md, "Palm
+  /// screen-axis prior").
   double palm_axis_prior = 1.0;
   /// deg, beyond this from the walk's screen axis: no pull (unless palm_axis_tilt_deg x the
-  /// sensitivity spans it: then the estimates cannot resolve even this)
+  /// sensitivity spans it: then the estimates cannot resolve even this).
   double palm_axis_gate_deg = 40.0;
-  /// s: in the palm the output is the phone's own direction of travel, which in a turn leads
-  /// the filtered estimate by atan(palm_turn_lead x yaw rate) toward the turn (the phone is held
-  /// r ahead of the body's vertical axis: lever arm r / walking speed). Fitted on Guillaume's
-  /// Inria palm walks (0.4 / 0.5 / 0.6 / 0.7 s: median 9.0 / 8.8 / 8.8 / 8.9 deg, 0: 10.8),
-  /// checked on Thibaud's (6.9 / 6.7 / 7.2 / 8.0, 0: 12.4); docs/accuracy.md, "Turn lead in the
-  /// palm". 0 = the estimate as filtered (the body's direction in a turn, not the phone's)
+  /// s: in the palm the output is the phone's own direction of travel, which in a turn leads the
+  /// filtered estimate toward the turn by atan(palm_turn_lead x yaw rate): the phone is held r
+  /// ahead of the body's vertical axis, palm_turn_lead = r / walking speed. 0 = the estimate as
+  /// filtered (docs/accuracy.md, "Turn lead in the palm").
   double palm_turn_lead = 0.5;
   /// deg: the pull applies only while the median signed angle of the last palm_axis_hold_steps
-  /// palm estimates (before the pull) from their nearest screen axis is within this, so a phone
-  /// held further off square keeps its own estimate; >= palm_axis_gate_deg: no such test
+  /// palm estimates (before the pull) from the walk's screen axis is within this, so a phone held
+  /// further off square keeps its own estimate; >= palm_axis_gate_deg: no such test.
   double palm_axis_hold_deg = 10.0;
-  /// steps (1..256) of that median; the pull waits until all of them are in
+  /// steps (1..256) of that median; the pull waits until all of them are in.
   int palm_axis_hold_steps = 40;
-  /// deg, error of the levelled frame's vertical the palm's direction rule cannot see (an
+  /// deg, error of the levelled frame's vertical that the palm's rule cannot see (an
   /// accelerometer bias, a hand that rocks with the bounce): it turns the estimate by up to this
   /// x the rule's tilt sensitivity (StepDirection::tilt_sensitivity, median of the last
-  /// palm_axis_hold_steps). So the walk's offset from the screen axis says "held off square"
-  /// only beyond max(palm_axis_hold_deg, this x sensitivity), and where this x sensitivity
-  /// reaches palm_axis_gate_deg the estimate cannot resolve the axis at all: the pull applies
-  /// without waiting for the evidence, with no gate, to the portrait axis (the estimates cannot
-  /// tell the pairs apart either; session 10). 15: twice the ~7 deg that the ms-ilc phones'
-  /// vertical is off (shifting their x acceleration by 1.0-1.3 m/s^2 brings their estimates
-  /// onto the walk); ms-ilc heading 25.0 -> 14.6 deg (session 9), -> 11.3 (no gate, portrait),
-  /// Inria palm 7.6 -> 7.7. The price: a phone that bounces so and is held 15 deg off square is
-  /// taken for square, and one that bounces more and is held landscape for portrait. 0 = the
-  /// evidence test alone (docs/accuracy.md, "ms-ilc palm")
+  /// palm_axis_hold_steps). The walk's offset from the axis then says "held off square" only
+  /// beyond max(palm_axis_hold_deg, this x sensitivity); where this x sensitivity reaches
+  /// palm_axis_gate_deg the pull applies at once, with no gate, to the portrait axis.
+  /// 0 = the evidence test alone (docs/accuracy.md, "ms-ilc palm").
   double palm_axis_tilt_deg = 15.0;
-  /// 1-sigma of an estimate = sigma_per_spread x the median angle (deg) of the filtered steps
-  /// from it, at least sigma_floor_deg (StepEvent::local_sigma_deg; docs/global.md)
+  /// 1, 1-sigma of an estimate = sigma_per_spread x the median angle (deg) of the filtered steps
+  /// from it, at least sigma_floor_deg (StepEvent::local_sigma_deg; docs/global.md, "Honest
+  /// sigma").
   double sigma_per_spread = 1.56;
   double sigma_floor_deg = 5.0;  ///< deg
-  /// A stride whose forward signal (StepDirection::strength) is below this fraction of the
-  /// median of the walk's last 40 (same placement) gives no direction of its own: it neither
-  /// votes on the sign nor enters the median (kStepWeak), as a turning stride. Where the walker
-  /// slows to a stop and starts again (the ms-ilc surveyors at their waypoints) the strength
-  /// falls 5-40 times and the direction is noise; the sign then flipped for 5-8 steps. Chosen on
-  /// half of ms-ilc (B1 + F1, heading p90 with 0 / 0.15 / 0.25 / 0.35 / 0.5: 91.1 / 58.8 / 54.2 /
-  /// 52.6 / 51.1 deg: the knee), checked on the other half (68.5 / 65.1 / 62.9 / 59.5 / 58.0);
-  /// Inria with the placement given unchanged within 0.2 deg (docs/accuracy.md, "ms-ilc palm").
-  /// 0 = off
+  /// 1: a stride whose forward signal (StepDirection::strength) is below this fraction of the
+  /// median of the walk's last strength_steps (same placement) gives no direction of its own
+  /// (kStepWeak): a walker slowing to a stop and starting again. 0 = off (docs/accuracy.md,
+  /// "ms-ilc palm").
   double min_relative_strength = 0.25;
-  /// steps (1..256) whose strengths form that median (the same span as palm_axis_hold_steps),
-  /// and steps of the walk (same placement) before any stride is judged weak
+  /// steps (1..256) whose strengths form that median.
   int strength_steps = 40;
+  /// steps of the walk (same placement) before any stride is judged weak.
   int min_strength_steps = 5;
 };
 

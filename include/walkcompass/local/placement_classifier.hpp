@@ -3,8 +3,8 @@
 //
 // Features are exponentially weighted over `PlacementSettings::window` seconds: the phone's
 // orientation to gravity, the gyroscope energy, the acceleration energy and the heel-strike peak
-// height. The rules and their thresholds come from the Inria traces of one user and were checked
-// on the other (docs/accuracy.md, "Placement").
+// height. The rules and their thresholds were fitted on motion-capture traces
+// (docs/research/constants-local.md; docs/accuracy.md, "Placement classifier").
 #pragma once
 
 #include "walkcompass/types.hpp"
@@ -19,13 +19,11 @@ struct PlacementSettings {
   /// three quarters, docs/performance.md). Far below `window`, it changes the averages by less
   /// than block / window; 0 = one step per sample.
   double block = 0.1;
-  double min_confidence = 0.5;      ///< below this the placement is `unknown`
-  /// Cosine of the angle between the phone's top edge (+y) and up above which it is not taken to
-  /// swing in the hand (0.3: 17 deg above level). On the 12 Inria swing walks the top edge hangs
-  /// down or level (up_y -0.98 to -0.11 per walk, below 0 in 94% of 4 s windows), at the ear it is
-  /// up (0.58 to 0.88): the rule took the ear's classified steps called swing from 112 to 0
-  /// (Inria ear 15.4 -> 14.0 deg, Guillaume 18.3 -> 16.9, Thibaud 13.8 -> 12.5; 0.2 and 0.4 the
-  /// same); a phone swung top edge up is then not called swing. > 1: no such rule
+  double min_confidence = 0.5;      ///< 0..1, below this the placement is `unknown`
+  /// 1, cosine of the angle between the phone's top edge (+y) and up above which it is not taken
+  /// to swing in the hand (0.3: 17 deg above level): a phone swinging in a hanging hand hangs top
+  /// edge down or level, at the ear it is up. > 1: no such rule
+  /// (docs/research/constants-local.md).
   double swing_max_up_y = 0.3;
   /// When not unknown, skip the classifier and use this placement (e.g. from meta.json).
   Placement forced = Placement::unknown;
