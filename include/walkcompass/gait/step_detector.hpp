@@ -8,7 +8,6 @@
 
 #include <optional>
 
-
 namespace walkcompass {
 
 /// Heel-strike detection (paper section 4.1 "Heel Strike is an Anchor Point"). Values and what
