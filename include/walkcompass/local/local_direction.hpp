@@ -15,14 +15,139 @@
 
 #include "walkcompass/local/forward_template.hpp"
 #include "walkcompass/local/step_window.hpp"
-#include "walkcompass/settings.hpp"
+#include "walkcompass/types.hpp"
 
 namespace walkcompass {
+
+/// Which rules the local direction estimator follows.
+enum class LdeMethod {
+  /// The paper's rules as written (section 4.2): look back from each heel strike to the sign
+  /// change, take the window around the maximum deceleration before the strike, reverse the sign.
+  paper,
+  /// Corrected from the human-walk analysis: a stride-long matched filter of the horizontal,
+  /// de-rotated acceleration against the forward-acceleration profile measured by HWA.
+  hwa,
+};
+
+/// The per-step rule of the HWA method, chosen per placement by the human-walk analysis.
+enum class StepRule {
+  template_match,       ///< matched filter against the placement's forward profile
+  vertical_covariance,  ///< horizontal acceleration that co-varies with the lagged vertical
+  axis_sign,            ///< principal horizontal axis, signed by the vertical covariance
+  best_of_pocket_templates,  ///< front- and back-pocket profiles, the stronger match wins
+};
+
+/// How the HWA method reads and filters the steps of one placement. Values and what they were
+/// fitted on: docs/research/constants-local.md.
+struct PlacementRule {
+  StepRule rule = StepRule::vertical_covariance;
+  double lag = 0.1;  ///< step periods, lag of the vertical signal (covariance rules)
+  /// steps, length of the median filter (paper: "passed through a median filter").
+  int median_steps = 5;
+  /// true: the median takes steps of both legs (the phone does not move with a limb: palm);
+  /// false: only steps of the same leg, whose limb phase matches (pocket, swing, ear).
+  bool both_legs = false;
+  /// Weight each step of the trimmed mean by its rule's strength (the size of the forward
+  /// component found): a weak stride's direction is mostly noise (docs/accuracy.md,
+  /// "Strength-weighted mean").
+  bool weight_by_strength = false;
+  /// deg: a stride whose two steps, matched on their own against the step-periodic profile
+  /// (template_match), point further apart than this gives no estimate of its own
+  /// (kStepStepsDisagree). On the body's midline (ear) the two steps of a stride move the phone
+  /// alike, so what differs between them is not gait but a change of speed or a jerk; not for a
+  /// phone on one limb (pocket, swing). >= 180: no test (docs/accuracy.md, "Steps that
+  /// disagree").
+  double max_step_disagreement_deg = 180.0;
+  /// 1, the 1-sigma's factor on the spread of the filtered steps for this placement;
+  /// 0: LocalDirectionSettings::sigma_per_spread.
+  double sigma_per_spread = 0.0;
+};
+
+/// Local walking direction (paper section 4.2). Every value, whether physical or fitted, and
+/// what it was fitted on: docs/research/constants-local.md.
+struct LocalDirectionSettings {
+  LdeMethod method = LdeMethod::hwa;
+  PlacementRule palm{.rule = StepRule::vertical_covariance,
+                     .lag = 0.15,
+                     .median_steps = 21,
+                     .both_legs = true,
+                     .weight_by_strength = true,
+                     .sigma_per_spread = 0.73};
+  PlacementRule pocket{.rule = StepRule::best_of_pocket_templates, .lag = 0.0};
+  PlacementRule swing{.rule = StepRule::axis_sign, .lag = -0.1};
+  PlacementRule ear{.rule = StepRule::template_match, .lag = 0.0, .max_step_disagreement_deg = 90.0};
+  PlacementRule unknown{};  ///< the defaults of PlacementRule
+  [[nodiscard]] const PlacementRule& rule_for(Placement p) const noexcept {
+    switch (p) {
+      case Placement::palm: return palm;
+      case Placement::pocket: return pocket;
+      case Placement::swing: return swing;
+      case Placement::ear: return ear;
+      case Placement::unknown: break;
+    }
+    return unknown;
+  }
+  double segment_lowpass_hz = 5.0;   ///< Hz, low-pass of the extracted segment (paper method)
+  double paper_half_window = 0.05;   ///< s, half-width of the window around t_x (paper method)
+  int warmup_steps = 2;              ///< steps before the first estimate is output
+  double trim_deg = 30.0;  ///< deg, steps further than this from the median are left out of the mean
+  /// steps (either leg) whose majority sets the sign (odd): 5 follows walking backward within 3
+  /// steps (docs/accuracy.md, "Sign vote").
+  int sign_steps = 5;
+  /// rad/s: a stride turning faster than this about the vertical gives no estimate of its own
+  /// (its output is the median of the previous ones); 45 deg/s, the corpus' validity rule.
+  double max_turn_rate = 0.785;
+  /// Re-level each stride window by its mean acceleration: over a stride the body returns to the
+  /// same state, so a horizontal mean is the attitude filter's tilt error (docs/accuracy.md,
+  /// "Stride re-levelling").
+  bool relevel_stride = true;
+  /// 0..1, pull of a palm estimate toward the walk's levelled screen axis (+-y portrait, +-x
+  /// landscape): a phone held in the palm is looked at, and then mostly held square to the walk.
+  /// 1 = take the axis, 0 = no prior. Applies only where the walk's own estimates say the phone
+  /// is held square (palm_axis_hold_deg); the sign stays the estimate's (docs/accuracy.md, "Palm
+  /// screen-axis prior").
+  double palm_axis_prior = 1.0;
+  /// deg, beyond this from the walk's screen axis: no pull (unless palm_axis_tilt_deg x the
+  /// sensitivity spans it: then the estimates cannot resolve even this).
+  double palm_axis_gate_deg = 40.0;
+  /// s: in the palm the output is the phone's own direction of travel, which in a turn leads the
+  /// filtered estimate toward the turn by atan(palm_turn_lead x yaw rate): the phone is held r
+  /// ahead of the body's vertical axis, palm_turn_lead = r / walking speed. 0 = the estimate as
+  /// filtered (docs/accuracy.md, "Turn lead in the palm").
+  double palm_turn_lead = 0.5;
+  /// deg: the pull applies only while the median signed angle of the last palm_axis_hold_steps
+  /// palm estimates (before the pull) from the walk's screen axis is within this, so a phone held
+  /// further off square keeps its own estimate; >= palm_axis_gate_deg: no such test.
+  double palm_axis_hold_deg = 10.0;
+  /// steps (1..256) of that median; the pull waits until all of them are in.
+  int palm_axis_hold_steps = 40;
+  /// deg, error of the levelled frame's vertical that the palm's rule cannot see (an
+  /// accelerometer bias, a hand that rocks with the bounce): it turns the estimate by up to this
+  /// x the rule's tilt sensitivity (StepDirection::tilt_sensitivity, median of the last
+  /// palm_axis_hold_steps). The walk's offset from the axis then says "held off square" only
+  /// beyond max(palm_axis_hold_deg, this x sensitivity); where this x sensitivity reaches
+  /// palm_axis_gate_deg the pull applies at once, with no gate, to the portrait axis.
+  /// 0 = the evidence test alone (docs/accuracy.md, "ms-ilc palm").
+  double palm_axis_tilt_deg = 15.0;
+  /// 1, 1-sigma of an estimate = sigma_per_spread x the median angle (deg) of the filtered steps
+  /// from it, at least sigma_floor_deg (StepEvent::local_sigma_deg; docs/global.md, "Honest
+  /// sigma").
+  double sigma_per_spread = 1.56;
+  double sigma_floor_deg = 5.0;  ///< deg
+  /// 1: a stride whose forward signal (StepDirection::strength) is below this fraction of the
+  /// median of the walk's last strength_steps (same placement) gives no direction of its own
+  /// (kStepWeak): a walker slowing to a stop and starting again. 0 = off (docs/accuracy.md,
+  /// "ms-ilc palm").
+  double min_relative_strength = 0.25;
+  /// steps (1..256) whose strengths form that median.
+  int strength_steps = 40;
+  /// steps of the walk (same placement) before any stride is judged weak.
+  int min_strength_steps = 5;
+};
 
 struct StepDirection {
   Vec3 world = Vec3::Zero();  ///< unit horizontal direction in the levelled frame
   double strength = 0.0;      ///< m/s^2, size of the forward component found
-  double lateral = 0.0;       ///< m/s^2, size of the orthogonal component (quality)
   /// Cosine of the angle between the directions the stride's two steps give on their own
   /// (matched-filter rules, whose profile is step-periodic: both steps should agree); 1 where
   /// the rule does not measure it. Used by PlacementRule::max_step_disagreement_deg.

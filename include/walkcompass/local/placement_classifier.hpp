@@ -3,13 +3,31 @@
 //
 // Features are exponentially weighted over `PlacementSettings::window` seconds: the phone's
 // orientation to gravity, the gyroscope energy, the acceleration energy and the heel-strike peak
-// height. The rules and their thresholds come from the Inria traces of one user and were checked
-// on the other (docs/accuracy.md, "Placement").
+// height. The rules and their thresholds were fitted on motion-capture traces
+// (docs/research/constants-local.md; docs/accuracy.md, "Placement classifier").
 #pragma once
 
-#include "walkcompass/settings.hpp"
+#include "walkcompass/types.hpp"
 
 namespace walkcompass {
+
+/// Placement classifier (paper section 4.2.1).
+struct PlacementSettings {
+  double window = 4.0;              ///< s, length of the window the features are computed over
+  /// s: samples are averaged over blocks this long before they enter the `window` averages (one
+  /// exponential step per block instead of per sample: the classifier's per-sample cost fell by
+  /// three quarters, docs/performance.md). Far below `window`, it changes the averages by less
+  /// than block / window; 0 = one step per sample.
+  double block = 0.1;
+  double min_confidence = 0.5;      ///< 0..1, below this the placement is `unknown`
+  /// 1, cosine of the angle between the phone's top edge (+y) and up above which it is not taken
+  /// to swing in the hand (0.3: 17 deg above level): a phone swinging in a hanging hand hangs top
+  /// edge down or level, at the ear it is up. > 1: no such rule
+  /// (docs/research/constants-local.md).
+  double swing_max_up_y = 0.3;
+  /// When not unknown, skip the classifier and use this placement (e.g. from meta.json).
+  Placement forced = Placement::unknown;
+};
 
 struct PlacementFeatures {
   Vec3 up = Vec3::UnitZ();     ///< mean unit up vector, device frame
