@@ -100,7 +100,7 @@ enum {
   WC_FLAG_WARMING_UP = 1u << 0,      /**< no estimate yet (first steps) */
   WC_FLAG_NO_GYROSCOPE = 1u << 1,    /**< no gyroscope samples: not de-rotated (degraded) */
   WC_FLAG_GAP_RESET = 1u << 2,       /**< state was reset by a sensor gap before this step */
-  WC_FLAG_IRREGULAR_GAIT = 1u << 3,  /**< step interval far from the recent cadence */
+  WC_FLAG_IRREGULAR_GAIT = 1u << 3,  /**< reserved: never set (kept so that old code compiles) */
   WC_FLAG_TURNING = 1u << 4,         /**< turning too fast: the median of earlier steps */
   WC_FLAG_INCOMPLETE = 1u << 5,      /**< the stride around the strike is incomplete */
   WC_FLAG_STEPS_DISAGREE = 1u << 6,  /**< the stride's two steps point apart: not used */

@@ -80,7 +80,6 @@ const Entry kEntries[] = {
     WC_SETTING(local.max_turn_rate, positive(kMaxRate, "rad/s")),
     WC_SETTING(local.palm_axis_prior, closed(0.0, 1.0)),
     WC_SETTING(local.palm_axis_gate_deg, closed(0.0, 180.0, "deg")),
-    WC_SETTING(local.palm_axis_turn_rate, closed(0.0, kMaxRate, "rad/s")),
     WC_SETTING(local.palm_turn_lead, closed(0.0, 2.0, "s")),
     WC_SETTING(local.palm_axis_hold_deg, closed(0.0, 180.0, "deg")),
     WC_SETTING(local.palm_axis_hold_steps, closed(1.0, kMaxRing, "steps")),
@@ -90,7 +89,6 @@ const Entry kEntries[] = {
     WC_SETTING(local.min_relative_strength, closed(0.0, 1.0)),
     WC_SETTING(local.strength_steps, closed(1.0, kMaxRing, "steps")),
     WC_SETTING(local.min_strength_steps, closed(0.0, kMaxRing, "steps")),
-    WC_SETTING(local.turn_holdoff_steps, closed(0.0, kMaxCount, "steps")),
 
     WC_SETTING(placement.window, positive(kMaxWindow, "s")),
     WC_SETTING(placement.block, closed(0.0, 10.0, "s")),
