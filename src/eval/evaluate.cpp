@@ -441,8 +441,10 @@ PcaBaseline pca_baseline(const Trace& trace, const std::vector<double>& times,
 
 // ---- one trace ---------------------------------------------------------------------------------
 
-TraceResult evaluate_trace(const Trace& trace, const std::vector<StepEvent>& events,
-                           const EvalSettings& settings) {
+namespace {
+
+// What the trace is (names, placement, truth kinds) and how the events classified it.
+TraceResult describe_trace(const Trace& trace, const std::vector<StepEvent>& events) {
   TraceResult r;
   r.path = trace.path;
   const std::filesystem::path p(trace.path);
@@ -471,125 +473,151 @@ TraceResult evaluate_trace(const Trace& trace, const std::vector<StepEvent>& eve
     if (r.placement_counts[i] > r.placement_counts[best]) best = i;
   }
   r.majority_placement = kPlacements[best];
+  return r;
+}
 
-  // Local direction error at each event with an estimate and valid truth there.
+// The events whose local direction was scored, with the truth's local direction at each.
+struct LocalTruth {
   std::vector<std::optional<Vec3>> truth_local;
-  std::vector<const StepEvent*> scored_events;
-  if (r.has_local_truth) {
-    for (const auto& e : events) {
-      if (!e.local) continue;
-      const auto ta = truth_at(trace.truth, e.t, settings.truth_max_gap);
-      if (!ta || !ta->valid || !ta->local) continue;
-      const double err = horizontal_angle_deg(*e.local, *ta->local, e.gravity_dir);
-      if (std::isnan(err)) continue;
-      ScoredEvent s;
-      s.t = e.t;
-      s.step = e.step;
-      s.leg = e.leg;
-      s.placement = e.placement;
-      s.flags = e.flags;
-      s.straight = is_straight(trace.truth, e.t, settings.straight_half_window,
-                               settings.straight_max_change_deg);
-      s.error_deg = err;
-      s.sigma_deg = e.local_sigma_deg;
-      r.scored.push_back(s);
-      truth_local.push_back(ta->local);
-      scored_events.push_back(&e);
+  std::vector<const StepEvent*> events;
+};
+
+// Local direction error at each event with an estimate and valid truth there (into r.scored).
+LocalTruth score_local(const Trace& trace, const std::vector<StepEvent>& events,
+                       const EvalSettings& settings, TraceResult& r) {
+  LocalTruth lt;
+  if (!r.has_local_truth) return lt;
+  for (const auto& e : events) {
+    if (!e.local) continue;
+    const auto ta = truth_at(trace.truth, e.t, settings.truth_max_gap);
+    if (!ta || !ta->valid || !ta->local) continue;
+    const double err = horizontal_angle_deg(*e.local, *ta->local, e.gravity_dir);
+    if (std::isnan(err)) continue;
+    ScoredEvent s;
+    s.t = e.t;
+    s.step = e.step;
+    s.leg = e.leg;
+    s.placement = e.placement;
+    s.flags = e.flags;
+    s.straight = is_straight(trace.truth, e.t, settings.straight_half_window,
+                             settings.straight_max_change_deg);
+    s.error_deg = err;
+    s.sigma_deg = e.local_sigma_deg;
+    r.scored.push_back(s);
+    lt.truth_local.push_back(ta->local);
+    lt.events.push_back(&e);
+  }
+  return lt;
+}
+
+// The baselines at the scored events: PCA with the truth's sign, and device y on palm traces.
+void score_local_baselines(const Trace& trace, const LocalTruth& lt, const EvalSettings& settings,
+                           bool palm, TraceResult& r) {
+  std::vector<double> times;
+  std::vector<double> windows;
+  for (const StepEvent* e : lt.events) {
+    times.push_back(e->t);
+    const double stride = e->step_period > 0.0 ? 2.0 * e->step_period : settings.default_stride;
+    windows.push_back(std::clamp(stride, settings.min_stride, settings.max_stride));
+  }
+  const PcaBaseline pca = pca_baseline(trace, times, windows, lt.truth_local, settings.attitude);
+  for (std::size_t i = 0; i < r.scored.size(); ++i) {
+    const Vec3 up = pca.up[i] ? *pca.up[i] : lt.events[i]->gravity_dir;
+    if (pca.direction[i]) {
+      const double err = horizontal_angle_deg(*pca.direction[i], *lt.truth_local[i], up);
+      if (!std::isnan(err)) r.scored[i].pca_error_deg = err;
+    }
+    if (palm) {
+      const double err = horizontal_angle_deg(Vec3::UnitY(), *lt.truth_local[i], up);
+      if (!std::isnan(err)) r.scored[i].device_y_error_deg = err;
     }
   }
+}
 
-  const bool palm = r.placement_label == "palm";
-  if (settings.baselines && !r.scored.empty()) {
-    std::vector<double> times;
-    std::vector<double> windows;
-    for (const StepEvent* e : scored_events) {
-      times.push_back(e->t);
-      const double stride = e->step_period > 0.0 ? 2.0 * e->step_period : settings.default_stride;
-      windows.push_back(std::clamp(stride, settings.min_stride, settings.max_stride));
+// ErrorStats per method over the trace's scored events (into r.methods).
+void local_method_stats(const EvalSettings& settings, bool palm, TraceResult& r) {
+  std::vector<double> e_wc, e_pca, e_dy;
+  std::vector<char> s_wc, s_pca, s_dy;
+  for (const auto& s : r.scored) {
+    e_wc.push_back(s.error_deg);
+    s_wc.push_back(s.straight ? 1 : 0);
+    if (s.pca_error_deg) {
+      e_pca.push_back(*s.pca_error_deg);
+      s_pca.push_back(s.straight ? 1 : 0);
     }
-    const PcaBaseline pca = pca_baseline(trace, times, windows, truth_local, settings.attitude);
-    for (std::size_t i = 0; i < r.scored.size(); ++i) {
-      const Vec3 up = pca.up[i] ? *pca.up[i] : scored_events[i]->gravity_dir;
-      if (pca.direction[i]) {
-        const double err = horizontal_angle_deg(*pca.direction[i], *truth_local[i], up);
-        if (!std::isnan(err)) r.scored[i].pca_error_deg = err;
-      }
-      if (palm) {
-        const double err = horizontal_angle_deg(Vec3::UnitY(), *truth_local[i], up);
-        if (!std::isnan(err)) r.scored[i].device_y_error_deg = err;
-      }
+    if (s.device_y_error_deg) {
+      e_dy.push_back(*s.device_y_error_deg);
+      s_dy.push_back(s.straight ? 1 : 0);
     }
   }
-
-  if (r.has_local_truth) {
-    std::vector<double> e_wc, e_pca, e_dy;
-    std::vector<char> s_wc, s_pca, s_dy;
-    for (const auto& s : r.scored) {
-      e_wc.push_back(s.error_deg);
-      s_wc.push_back(s.straight ? 1 : 0);
-      if (s.pca_error_deg) {
-        e_pca.push_back(*s.pca_error_deg);
-        s_pca.push_back(s.straight ? 1 : 0);
-      }
-      if (s.device_y_error_deg) {
-        e_dy.push_back(*s.device_y_error_deg);
-        s_dy.push_back(s.straight ? 1 : 0);
-      }
-    }
-    r.methods[kMethodWalkCompass] = error_stats(e_wc, s_wc, settings.flip_threshold_deg);
-    if (settings.baselines) {
-      r.methods[kMethodPca] = error_stats(e_pca, s_pca, settings.flip_threshold_deg);
-      if (palm) r.methods[kMethodDeviceY] = error_stats(e_dy, s_dy, settings.flip_threshold_deg);
-    }
+  r.methods[kMethodWalkCompass] = error_stats(e_wc, s_wc, settings.flip_threshold_deg);
+  if (settings.baselines) {
+    r.methods[kMethodPca] = error_stats(e_pca, s_pca, settings.flip_threshold_deg);
+    if (palm) r.methods[kMethodDeviceY] = error_stats(e_dy, s_dy, settings.flip_threshold_deg);
   }
+}
 
-  if (trace.has_truth) r.coverage = compute_coverage(trace.truth, events, settings);
-
-  // Global heading.
-  r.magnetic_disturbance = trace.meta.magnetic_disturbance;
-  if (trace.has_truth) {
-    for (const auto& e : events) {
-      if (!e.heading_deg) continue;
-      // Every source the trace's events used, sorted, joined by '+' (the palm's
-      // steps may take another north than the rest: GlobalDirectionSettings::palm_complementary).
-      if (!e.north_source.empty()) add_source(r.north_source, e.north_source);
-      const auto ta = truth_at(trace.truth, e.t, settings.truth_max_gap);
-      if (!ta || !ta->valid) continue;
-      HeadingScored h;
-      h.t = e.t;
-      h.error_deg = std::abs(wrap_deg(*e.heading_deg - ta->walk_heading_deg));
-      if (e.compass_heading_deg) {
-        h.compass_error_deg = std::abs(wrap_deg(*e.compass_heading_deg - ta->walk_heading_deg));
-      }
-      if (ta->local && e.local) h.local_error_deg = horizontal_angle_deg(*e.local, *ta->local, e.gravity_dir);
-      if (ta->local && e.north_device && e.local) {
-        const double decl =
-            *e.heading_deg - clockwise_deg(*e.north_device, *e.local, e.gravity_dir);
-        const double truth_heading = clockwise_deg(*e.north_device, *ta->local, e.gravity_dir) + decl;
-        if (!std::isnan(truth_heading)) {
-          h.north_only_signed_deg = wrap_deg(truth_heading - ta->walk_heading_deg);
-          h.north_only_error_deg = std::abs(*h.north_only_signed_deg);
-          if (e.compass_heading_deg) {
-            h.compass_north_only_error_deg = std::abs(
-                wrap_deg(truth_heading + *e.compass_heading_deg - *e.heading_deg - ta->walk_heading_deg));
-          }
+// Global heading error at each event with a heading and valid truth (into r.heading_scored).
+void score_heading(const Trace& trace, const std::vector<StepEvent>& events,
+                   const EvalSettings& settings, TraceResult& r) {
+  for (const auto& e : events) {
+    if (!e.heading_deg) continue;
+    // Every source the trace's events used, sorted, joined by '+' (the palm's
+    // steps may take another north than the rest: GlobalDirectionSettings::palm_complementary).
+    if (!e.north_source.empty()) add_source(r.north_source, e.north_source);
+    const auto ta = truth_at(trace.truth, e.t, settings.truth_max_gap);
+    if (!ta || !ta->valid) continue;
+    HeadingScored h;
+    h.t = e.t;
+    h.error_deg = std::abs(wrap_deg(*e.heading_deg - ta->walk_heading_deg));
+    if (e.compass_heading_deg) {
+      h.compass_error_deg = std::abs(wrap_deg(*e.compass_heading_deg - ta->walk_heading_deg));
+    }
+    if (ta->local && e.local) h.local_error_deg = horizontal_angle_deg(*e.local, *ta->local, e.gravity_dir);
+    if (ta->local && e.north_device && e.local) {
+      const double decl =
+          *e.heading_deg - clockwise_deg(*e.north_device, *e.local, e.gravity_dir);
+      const double truth_heading = clockwise_deg(*e.north_device, *ta->local, e.gravity_dir) + decl;
+      if (!std::isnan(truth_heading)) {
+        h.north_only_signed_deg = wrap_deg(truth_heading - ta->walk_heading_deg);
+        h.north_only_error_deg = std::abs(*h.north_only_signed_deg);
+        if (e.compass_heading_deg) {
+          h.compass_north_only_error_deg = std::abs(
+              wrap_deg(truth_heading + *e.compass_heading_deg - *e.heading_deg - ta->walk_heading_deg));
         }
       }
-      h.sigma_deg = e.heading_sigma_deg;
-      h.magnetic_fix = e.magnetic_fix_age_s && *e.magnetic_fix_age_s <= settings.heading_fix_max_age;
-      r.heading_scored.push_back(h);
     }
+    h.sigma_deg = e.heading_sigma_deg;
+    h.magnetic_fix = e.magnetic_fix_age_s && *e.magnetic_fix_age_s <= settings.heading_fix_max_age;
+    r.heading_scored.push_back(h);
   }
+}
 
-  if (trace.has_steps) {
-    std::vector<double> detected;
-    detected.reserve(events.size());
-    for (const auto& e : events) detected.push_back(e.t);
-    std::sort(detected.begin(), detected.end());
-    std::vector<double> truth_steps = trace.steps;
-    std::sort(truth_steps.begin(), truth_steps.end());
-    r.step_match = match_steps(detected, truth_steps, settings.step_tolerance);
-  }
+// Detected steps (every event) matched to steps.csv.
+StepMatch score_steps(const Trace& trace, const std::vector<StepEvent>& events,
+                      const EvalSettings& settings) {
+  std::vector<double> detected;
+  detected.reserve(events.size());
+  for (const auto& e : events) detected.push_back(e.t);
+  std::sort(detected.begin(), detected.end());
+  std::vector<double> truth_steps = trace.steps;
+  std::sort(truth_steps.begin(), truth_steps.end());
+  return match_steps(detected, truth_steps, settings.step_tolerance);
+}
+
+}  // namespace
+
+TraceResult evaluate_trace(const Trace& trace, const std::vector<StepEvent>& events,
+                           const EvalSettings& settings) {
+  TraceResult r = describe_trace(trace, events);
+  const LocalTruth lt = score_local(trace, events, settings, r);
+  const bool palm = r.placement_label == "palm";
+  if (settings.baselines && !r.scored.empty()) score_local_baselines(trace, lt, settings, palm, r);
+  if (r.has_local_truth) local_method_stats(settings, palm, r);
+  if (trace.has_truth) r.coverage = compute_coverage(trace.truth, events, settings);
+  r.magnetic_disturbance = trace.meta.magnetic_disturbance;
+  if (trace.has_truth) score_heading(trace, events, settings, r);
+  if (trace.has_steps) r.step_match = score_steps(trace, events, settings);
   return r;
 }
 
@@ -863,149 +891,172 @@ void print_confusion(std::ostream& out, const ConfusionMatrix& m) {
 
 // ---- JSON ------------------------------------------------------------------------------------
 
+namespace {
+
+nlohmann::json json_settings(const EvalSettings& s) {
+  return {{"flip_threshold_deg", s.flip_threshold_deg},
+          {"straight_half_window_s", s.straight_half_window},
+          {"straight_max_change_deg", s.straight_max_change_deg},
+          {"truth_max_gap_s", s.truth_max_gap},
+          {"coverage_max_age_s", s.coverage_max_age},
+          {"coverage_warmup_steps", s.coverage_warmup_steps},
+          {"walk_gap_s", s.walk_gap},
+          {"step_tolerance_s", s.step_tolerance},
+          {"default_stride_s", s.default_stride},
+          {"baselines", s.baselines}};
+}
+
+nlohmann::json json_of(const GroupResult& g) {
+  nlohmann::json jg = {{"dataset", g.dataset},
+                       {"placement", g.placement_label},
+                       {"traces", g.traces},
+                       {"traces_with_local_truth", g.traces_with_local_truth},
+                       {"methods", json_methods(g.methods, g.method_order)},
+                       {"coverage", json_of(g.coverage)},
+                       {"local_sigma_coverage", jnum(g.local_sigma_coverage)}};
+  if (!g.os.empty()) jg["os"] = g.os;
+  if (g.step_match) {
+    jg["steps"] = json_of(*g.step_match);
+    jg["steps"]["traces"] = g.step_traces;
+    jg["steps"]["true_steps"] = g.true_steps;
+    jg["steps"]["detected_steps"] = g.detected_steps;
+  }
+  return jg;
+}
+
+nlohmann::json json_scored_events(const TraceResult& t) {
+  nlohmann::json ev = nlohmann::json::array();
+  for (const auto& e : t.scored) {
+    nlohmann::json je = {{"t", e.t},
+                         {"step", e.step},
+                         {"leg", std::string(to_string(e.leg))},
+                         {"placement", std::string(to_string(e.placement))},
+                         {"flags", e.flags},
+                         {"straight", e.straight},
+                         {"error_deg", jnum(e.error_deg)}};
+    je["pca_error_deg"] = e.pca_error_deg ? jnum(*e.pca_error_deg) : nlohmann::json(nullptr);
+    je["local_sigma_deg"] = e.sigma_deg ? jnum(*e.sigma_deg) : nlohmann::json(nullptr);
+    if (t.placement_label == "palm") {
+      je["device_y_error_deg"] =
+          e.device_y_error_deg ? jnum(*e.device_y_error_deg) : nlohmann::json(nullptr);
+    }
+    ev.push_back(std::move(je));
+  }
+  return ev;
+}
+
+nlohmann::json json_heading_events(const TraceResult& t) {
+  nlohmann::json hev = nlohmann::json::array();
+  const auto opt = [](const std::optional<double>& v) {
+    return v ? jnum(*v) : nlohmann::json(nullptr);
+  };
+  for (const auto& e : t.heading_scored) {
+    hev.push_back({{"t", e.t},
+                   {"error_deg", jnum(e.error_deg)},
+                   {"sigma_deg", opt(e.sigma_deg)},
+                   {"compass_error_deg", opt(e.compass_error_deg)},
+                   {"complementary_error_deg", opt(e.baseline_error_deg)},
+                   {"north_only_error_deg", opt(e.north_only_error_deg)},
+                   {"north_only_signed_deg", opt(e.north_only_signed_deg)},
+                   {"compass_north_only_error_deg", opt(e.compass_north_only_error_deg)},
+                   {"complementary_north_only_error_deg", opt(e.baseline_north_only_error_deg)},
+                   {"local_error_deg", opt(e.local_error_deg)},
+                   {"magnetic_fix", e.magnetic_fix}});
+  }
+  return hev;
+}
+
+nlohmann::json json_of(const TraceResult& t, bool with_events) {
+  nlohmann::json jt = {{"path", t.path},
+                       {"dataset", t.dataset},
+                       {"trace", t.trace},
+                       {"placement", t.placement_label},
+                       {"os", t.os},
+                       {"has_truth", t.has_truth},
+                       {"has_local_truth", t.has_local_truth},
+                       {"has_steps", t.has_steps},
+                       {"events", t.events},
+                       {"events_with_local", t.events_with_local},
+                       {"methods", json_methods(t.methods, ordered_methods(t.methods))},
+                       {"coverage", json_of(t.coverage)},
+                       {"placement_counts", json_of_counts(t.placement_counts)},
+                       {"majority_placement", std::string(to_string(t.majority_placement))}};
+  if (t.step_match) jt["steps"] = json_of(*t.step_match);
+  if (!t.heading_scored.empty()) {
+    std::vector<double> h, c, no;
+    for (const auto& e : t.heading_scored) {
+      h.push_back(e.error_deg);
+      if (e.compass_error_deg) c.push_back(*e.compass_error_deg);
+      if (e.north_only_error_deg) no.push_back(*e.north_only_error_deg);
+    }
+    jt["heading"] = {{"north_source", t.north_source},
+                     {"heading", json_of(heading_stats(h))},
+                     {"compass", json_of(heading_stats(c))},
+                     {"north_only", json_of(heading_stats(no))}};
+  }
+  if (with_events) {
+    jt["scored_events"] = json_scored_events(t);
+    jt["heading_events"] = json_heading_events(t);
+  }
+  return jt;
+}
+
+nlohmann::json json_of(const HeadingGroup& g) {
+  return {{"dataset", g.dataset},
+          {"placement", g.placement_label},
+          {"disturbance", g.disturbance},
+          {"north_source", g.north_source},
+          {"traces", g.traces},
+          {"heading", json_of(g.heading)},
+          {"compass", json_of(g.compass)},
+          {"north_only", json_of(g.north_only)},
+          {"compass_north_only", json_of(g.compass_north_only)},
+          {"complementary", json_of(g.baseline)},
+          {"complementary_north_only", json_of(g.baseline_north_only)},
+          {"local", json_of(g.local)},
+          {"fix_share", jnum(g.fix_share)},
+          {"sigma_coverage", jnum(g.sigma_coverage)}};
+}
+
+nlohmann::json json_of(const ConfusionMatrix& m) {
+  nlohmann::json cm = {{"columns", nlohmann::json::array()}, {"rows", nlohmann::json::array()}};
+  for (Placement p : kPlacements) cm["columns"].push_back(std::string(to_string(p)));
+  for (std::size_t r = 0; r < m.labels.size(); ++r) {
+    cm["rows"].push_back({{"meta_placement", m.labels[r]},
+                          {"traces", json_of_counts(m.per_trace[r])},
+                          {"events", json_of_counts(m.per_event[r])}});
+  }
+  return cm;
+}
+
+// (path, text) pairs as [{"path": ..., key: ...}].
+nlohmann::json json_paths(const std::vector<std::pair<std::string, std::string>>& list,
+                          const char* key) {
+  nlohmann::json a = nlohmann::json::array();
+  for (const auto& [path, why] : list) a.push_back({{"path", path}, {key, why}});
+  return a;
+}
+
+}  // namespace
+
 void write_json(std::ostream& out, const EvalReport& report, bool with_events) {
-  const EvalSettings& s = report.settings;
   nlohmann::json j;
   j["units"] = "errors in degrees, shares in [0, 1], times and offsets in seconds";
   j["method"] = report.method;
   j["placement_forced_from_meta"] = report.placement_forced;
-  j["settings"] = {{"flip_threshold_deg", s.flip_threshold_deg},
-                   {"straight_half_window_s", s.straight_half_window},
-                   {"straight_max_change_deg", s.straight_max_change_deg},
-                   {"truth_max_gap_s", s.truth_max_gap},
-                   {"coverage_max_age_s", s.coverage_max_age},
-                   {"coverage_warmup_steps", s.coverage_warmup_steps},
-                   {"walk_gap_s", s.walk_gap},
-                   {"step_tolerance_s", s.step_tolerance},
-                   {"default_stride_s", s.default_stride},
-                   {"baselines", s.baselines}};
-
+  j["settings"] = json_settings(report.settings);
   nlohmann::json groups = nlohmann::json::array();
-  for (const auto& g : report.groups) {
-    nlohmann::json jg = {{"dataset", g.dataset},
-                         {"placement", g.placement_label},
-                         {"traces", g.traces},
-                         {"traces_with_local_truth", g.traces_with_local_truth},
-                         {"methods", json_methods(g.methods, g.method_order)},
-                         {"coverage", json_of(g.coverage)},
-                         {"local_sigma_coverage", jnum(g.local_sigma_coverage)}};
-    if (!g.os.empty()) jg["os"] = g.os;
-    if (g.step_match) {
-      jg["steps"] = json_of(*g.step_match);
-      jg["steps"]["traces"] = g.step_traces;
-      jg["steps"]["true_steps"] = g.true_steps;
-      jg["steps"]["detected_steps"] = g.detected_steps;
-    }
-    groups.push_back(std::move(jg));
-  }
+  for (const auto& g : report.groups) groups.push_back(json_of(g));
   j["groups"] = std::move(groups);
-
   nlohmann::json traces = nlohmann::json::array();
-  for (const auto& t : report.traces) {
-    nlohmann::json jt = {{"path", t.path},
-                         {"dataset", t.dataset},
-                         {"trace", t.trace},
-                         {"placement", t.placement_label},
-                         {"os", t.os},
-                         {"has_truth", t.has_truth},
-                         {"has_local_truth", t.has_local_truth},
-                         {"has_steps", t.has_steps},
-                         {"events", t.events},
-                         {"events_with_local", t.events_with_local},
-                         {"methods", json_methods(t.methods, ordered_methods(t.methods))},
-                         {"coverage", json_of(t.coverage)},
-                         {"placement_counts", json_of_counts(t.placement_counts)},
-                         {"majority_placement", std::string(to_string(t.majority_placement))}};
-    if (t.step_match) jt["steps"] = json_of(*t.step_match);
-    if (!t.heading_scored.empty()) {
-      std::vector<double> h, c, no;
-      for (const auto& e : t.heading_scored) {
-        h.push_back(e.error_deg);
-        if (e.compass_error_deg) c.push_back(*e.compass_error_deg);
-        if (e.north_only_error_deg) no.push_back(*e.north_only_error_deg);
-      }
-      jt["heading"] = {{"north_source", t.north_source},
-                       {"heading", json_of(heading_stats(h))},
-                       {"compass", json_of(heading_stats(c))},
-                       {"north_only", json_of(heading_stats(no))}};
-    }
-    if (with_events) {
-      nlohmann::json ev = nlohmann::json::array();
-      for (const auto& e : t.scored) {
-        nlohmann::json je = {{"t", e.t},
-                             {"step", e.step},
-                             {"leg", std::string(to_string(e.leg))},
-                             {"placement", std::string(to_string(e.placement))},
-                             {"flags", e.flags},
-                             {"straight", e.straight},
-                             {"error_deg", jnum(e.error_deg)}};
-        je["pca_error_deg"] = e.pca_error_deg ? jnum(*e.pca_error_deg) : nlohmann::json(nullptr);
-        je["local_sigma_deg"] = e.sigma_deg ? jnum(*e.sigma_deg) : nlohmann::json(nullptr);
-        if (t.placement_label == "palm") {
-          je["device_y_error_deg"] =
-              e.device_y_error_deg ? jnum(*e.device_y_error_deg) : nlohmann::json(nullptr);
-        }
-        ev.push_back(std::move(je));
-      }
-      jt["scored_events"] = std::move(ev);
-      nlohmann::json hev = nlohmann::json::array();
-      const auto opt = [](const std::optional<double>& v) {
-        return v ? jnum(*v) : nlohmann::json(nullptr);
-      };
-      for (const auto& e : t.heading_scored) {
-        hev.push_back({{"t", e.t},
-                       {"error_deg", jnum(e.error_deg)},
-                       {"sigma_deg", opt(e.sigma_deg)},
-                       {"compass_error_deg", opt(e.compass_error_deg)},
-                       {"complementary_error_deg", opt(e.baseline_error_deg)},
-                       {"north_only_error_deg", opt(e.north_only_error_deg)},
-                       {"north_only_signed_deg", opt(e.north_only_signed_deg)},
-                       {"compass_north_only_error_deg", opt(e.compass_north_only_error_deg)},
-                       {"complementary_north_only_error_deg", opt(e.baseline_north_only_error_deg)},
-                       {"local_error_deg", opt(e.local_error_deg)},
-                       {"magnetic_fix", e.magnetic_fix}});
-      }
-      jt["heading_events"] = std::move(hev);
-    }
-    traces.push_back(std::move(jt));
-  }
+  for (const auto& t : report.traces) traces.push_back(json_of(t, with_events));
   j["traces"] = std::move(traces);
-
   nlohmann::json hg = nlohmann::json::array();
-  for (const auto& g : aggregate_heading(report.traces)) {
-    hg.push_back({{"dataset", g.dataset},
-                  {"placement", g.placement_label},
-                  {"disturbance", g.disturbance},
-                  {"north_source", g.north_source},
-                  {"traces", g.traces},
-                  {"heading", json_of(g.heading)},
-                  {"compass", json_of(g.compass)},
-                  {"north_only", json_of(g.north_only)},
-                  {"compass_north_only", json_of(g.compass_north_only)},
-                  {"complementary", json_of(g.baseline)},
-                  {"complementary_north_only", json_of(g.baseline_north_only)},
-                  {"local", json_of(g.local)},
-                  {"fix_share", jnum(g.fix_share)},
-                  {"sigma_coverage", jnum(g.sigma_coverage)}});
-  }
+  for (const auto& g : aggregate_heading(report.traces)) hg.push_back(json_of(g));
   j["heading_groups"] = std::move(hg);
-
-  nlohmann::json cm = {{"columns", nlohmann::json::array()}, {"rows", nlohmann::json::array()}};
-  for (Placement p : kPlacements) cm["columns"].push_back(std::string(to_string(p)));
-  for (std::size_t r = 0; r < report.confusion.labels.size(); ++r) {
-    cm["rows"].push_back({{"meta_placement", report.confusion.labels[r]},
-                          {"traces", json_of_counts(report.confusion.per_trace[r])},
-                          {"events", json_of_counts(report.confusion.per_event[r])}});
-  }
-  j["confusion"] = std::move(cm);
-
-  nlohmann::json failed = nlohmann::json::array();
-  for (const auto& [path, why] : report.failed) failed.push_back({{"path", path}, {"error", why}});
-  j["failed"] = std::move(failed);
-  nlohmann::json skipped = nlohmann::json::array();
-  for (const auto& [path, why] : report.skipped) skipped.push_back({{"path", path}, {"reason", why}});
-  j["skipped"] = std::move(skipped);
-
+  j["confusion"] = json_of(report.confusion);
+  j["failed"] = json_paths(report.failed, "error");
+  j["skipped"] = json_paths(report.skipped, "reason");
   out << j.dump(2) << '\n';
 }
 

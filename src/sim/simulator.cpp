@@ -310,101 +310,121 @@ Vec3 dipole_field_uT(const Vec3& r_m, const Vec3& moment_Am2) {
   return kMu0Over4PiUT * (3.0 * moment_Am2.dot(r) * r / (d3 * d * d) - moment_Am2 / d3);
 }
 
-Trace simulate(const SimSettings& s) {
-  const std::vector<PathSegment> path = s.path.empty() ? parse_path("straight", s.duration_s) : s.path;
-  validate(s, path);
-  const Timeline timeline(path, s);
-  const double total = timeline.total();
-  check(total <= kMaxDuration, "the walk must not be longer than 3600 s");
+namespace {
 
-  // Independent random streams, so that e.g. the noise level does not change the gait.
-  std::mt19937_64 master(s.seed);
-  std::mt19937_64 gait_rng(master()), tremor_rng(master()), orient_rng(master()),
-      accel_rng(master()), gyro_rng(master()), mag_rng(master());
+// The walker on the internal 1 kHz grid: path state, gait phase (rad) and base position (m, ENU).
+struct GaitGrid {
+  double h = kGridDt;  // s
+  std::size_t n = 0;   // grid points; t_i = (i - 1) h
+  std::vector<PathState> state;
+  std::vector<double> phase;
+  std::vector<Vec3> base;
+  [[nodiscard]] double t(std::size_t i) const { return (static_cast<double>(i) - 1.0) * h; }
+};
 
-  const double h = kGridDt;
-  const std::size_t n_grid = static_cast<std::size_t>(std::ceil(total / h)) + 3;  // t_i = (i-1) h
-  auto grid_t = [h](std::size_t i) { return (static_cast<double>(i) - 1.0) * h; };
-
-  // ---- pass 1: path, gait phase, base position ----
+// Pass 1: the path state, the gait phase (with the slow cadence drift) and the base position.
+GaitGrid walk_grid(const SimSettings& s, const Timeline& timeline, double total,
+                   std::mt19937_64& gait_rng) {
+  GaitGrid g;
+  const double h = g.h;
+  g.n = static_cast<std::size_t>(std::ceil(total / h)) + 3;
   const double stride_hz = s.cadence_steps_per_s / 2.0;
   const double speed_mps = s.cadence_steps_per_s * s.step_length_m;
   const SineSum drift = make_sine_sum(gait_rng, 1.0, 0.02, 0.2);
   std::uniform_real_distribution<double> uphase(0.0, 2.0 * kPi);
   const double phase0 = uphase(gait_rng);
-  const Quat random_q = random_rotation(orient_rng);  // always drawn: the stream stays the same
-
-  std::vector<PathState> state(n_grid);
-  std::vector<double> phase(n_grid);
-  std::vector<Vec3> base(n_grid);
-  for (std::size_t i = 0; i < n_grid; ++i) {
-    const double t = grid_t(i);
-    state[i] = timeline.at(t);
+  g.state.resize(g.n);
+  g.phase.resize(g.n);
+  g.base.resize(g.n);
+  for (std::size_t i = 0; i < g.n; ++i) {
+    g.state[i] = timeline.at(g.t(i));
     if (i == 0) {
-      phase[i] = phase0;
-      base[i] = Vec3::Zero();
+      g.phase[i] = phase0;
+      g.base[i] = Vec3::Zero();
     } else {
-      const double f = stride_hz * std::max(0.1, 1.0 + s.cadence_variation * drift(grid_t(i - 1)));
-      phase[i] = phase[i - 1] + 2.0 * kPi * f * h;
+      const double f = stride_hz * std::max(0.1, 1.0 + s.cadence_variation * drift(g.t(i - 1)));
+      g.phase[i] = g.phase[i - 1] + 2.0 * kPi * f * h;
       auto vel = [&](std::size_t k) -> Vec3 {
-        const double psi = state[k].heading_deg * kDeg;
-        return Vec3(std::sin(psi), std::cos(psi), 0.0) * (state[k].speed * speed_mps);
+        const double psi = g.state[k].heading_deg * kDeg;
+        return Vec3(std::sin(psi), std::cos(psi), 0.0) * (g.state[k].speed * speed_mps);
       };
-      base[i] = base[i - 1] + 0.5 * h * (vel(i - 1) + vel(i));
+      g.base[i] = g.base[i - 1] + 0.5 * h * (vel(i - 1) + vel(i));
     }
   }
+  return g;
+}
 
-  // ---- heel strikes ----
-  struct HeelStrike {
-    double t;
-    bool primary;
-    double amplitude;  // gait envelope at the strike
-    double sign;       // +1 walking forward, -1 backward
-  };
+struct HeelStrike {
+  double t;
+  bool primary;
+  double amplitude;  // gait envelope at the strike
+  double sign;       // +1 walking forward, -1 backward
+};
+
+// Heel strikes: every multiple of pi the gait phase crosses while the walker walks.
+std::vector<HeelStrike> heel_strikes(const GaitGrid& g, double total) {
   std::vector<HeelStrike> strikes;
-  for (std::size_t i = 0; i + 1 < n_grid; ++i) {
-    const double m = std::floor(phase[i + 1] / kPi);
-    if (m * kPi <= phase[i]) continue;  // no multiple of pi crossed in (phase_i, phase_i+1]
-    const double t = grid_t(i) + (m * kPi - phase[i]) / (phase[i + 1] - phase[i]) * h;
-    const double env = std::abs(state[i].speed);
+  for (std::size_t i = 0; i + 1 < g.n; ++i) {
+    const double m = std::floor(g.phase[i + 1] / kPi);
+    if (m * kPi <= g.phase[i]) continue;  // no multiple of pi crossed in (phase_i, phase_i+1]
+    const double t = g.t(i) + (m * kPi - g.phase[i]) / (g.phase[i + 1] - g.phase[i]) * g.h;
+    const double env = std::abs(g.state[i].speed);
     if (t < 0.0 || t > total || env < kStepMinEnvelope) continue;
     const bool primary = std::fmod(m, 2.0) == 0.0;
-    strikes.push_back({t, primary, env, state[i].speed >= 0.0 ? 1.0 : -1.0});
+    strikes.push_back({t, primary, env, g.state[i].speed >= 0.0 ? 1.0 : -1.0});
   }
+  return strikes;
+}
 
-  // Heel-strike transient (world up, and along the travel direction): three Gaussian lobes of
-  // acceleration (up, down, up; areas 1, 1.5, 0.5; widths w, 2w, 3w; at 0, ring, 3 ring after
-  // the first), whose zeroth and first moments vanish, so that the displacement they add (the
-  // exact double integral, below) is zero before the strike and again once the ringing has died.
+// Displacement (m) the heel-strike transients add on the grid: world up and along the travel.
+struct Impact {
+  std::vector<double> up, fwd;
+};
+
+// Heel-strike transient (world up, and along the travel direction): three Gaussian lobes of
+// acceleration (up, down, up; areas 1, 1.5, 0.5; widths w, 2w, 3w; at 0, ring, 3 ring after
+// the first), whose zeroth and first moments vanish, so that the displacement they add (the
+// exact double integral, below) is zero before the strike and again once the ringing has died.
+Impact impact_displacement(const SimSettings& s, const GaitGrid& g,
+                           const std::vector<HeelStrike>& strikes) {
   const auto [gain_primary, gain_secondary] = impact_gains(s.placement);
-  std::vector<double> impact_up(n_grid, 0.0), impact_fwd(n_grid, 0.0);
-  {
-    const double w = s.impact_width_s, ring = s.impact_ring_s;
-    const std::array<double, 3> lobe_dt{0.0, ring, 3.0 * ring};
-    const std::array<double, 3> lobe_w{w, 2.0 * w, 3.0 * w};
-    const std::array<double, 3> lobe_area{1.0, -1.5, 0.5};  // times peak * w * sqrt(2 pi)
-    const double area_unit = w * std::sqrt(2.0 * kPi);
-    // Double integral of a unit-area Gaussian of width sd centred at 0: u Phi(u/sd) + sd phi(u/sd).
-    auto ramp = [](double u, double sd) {
-      const double z = u / sd;
-      return u * 0.5 * std::erfc(-z / std::sqrt(2.0)) + sd * std::exp(-0.5 * z * z) / std::sqrt(2.0 * kPi);
-    };
-    for (const HeelStrike& hs : strikes) {
-      const double gain = (hs.primary ? gain_primary : gain_secondary) * hs.amplitude;
-      const double t1 = hs.t + s.impact_delay_s;
-      const double lo = std::max(0.0, (t1 - 7.0 * w) / h + 1.0);
-      const double hi = std::min(static_cast<double>(n_grid - 1), (t1 + 3.0 * ring + 21.0 * w) / h + 1.0);
-      for (auto i = static_cast<std::size_t>(std::ceil(lo)); static_cast<double>(i) <= hi; ++i) {
-        double d = 0.0;
-        for (std::size_t k = 0; k < 3; ++k) d += lobe_area[k] * ramp(grid_t(i) - t1 - lobe_dt[k], lobe_w[k]);
-        d *= area_unit * gain;
-        impact_up[i] += s.impact_accel_mps2 * d;
-        impact_fwd[i] -= s.impact_backward_mps2 * d * hs.sign;
-      }
+  Impact out{std::vector<double>(g.n, 0.0), std::vector<double>(g.n, 0.0)};
+  const double h = g.h;
+  const double w = s.impact_width_s, ring = s.impact_ring_s;
+  const std::array<double, 3> lobe_dt{0.0, ring, 3.0 * ring};
+  const std::array<double, 3> lobe_w{w, 2.0 * w, 3.0 * w};
+  const std::array<double, 3> lobe_area{1.0, -1.5, 0.5};  // times peak * w * sqrt(2 pi)
+  const double area_unit = w * std::sqrt(2.0 * kPi);
+  // Double integral of a unit-area Gaussian of width sd centred at 0: u Phi(u/sd) + sd phi(u/sd).
+  auto ramp = [](double u, double sd) {
+    const double z = u / sd;
+    return u * 0.5 * std::erfc(-z / std::sqrt(2.0)) + sd * std::exp(-0.5 * z * z) / std::sqrt(2.0 * kPi);
+  };
+  for (const HeelStrike& hs : strikes) {
+    const double gain = (hs.primary ? gain_primary : gain_secondary) * hs.amplitude;
+    const double t1 = hs.t + s.impact_delay_s;
+    const double lo = std::max(0.0, (t1 - 7.0 * w) / h + 1.0);
+    const double hi = std::min(static_cast<double>(g.n - 1), (t1 + 3.0 * ring + 21.0 * w) / h + 1.0);
+    for (auto i = static_cast<std::size_t>(std::ceil(lo)); static_cast<double>(i) <= hi; ++i) {
+      double d = 0.0;
+      for (std::size_t k = 0; k < 3; ++k) d += lobe_area[k] * ramp(g.t(i) - t1 - lobe_dt[k], lobe_w[k]);
+      d *= area_unit * gain;
+      out.up[i] += s.impact_accel_mps2 * d;
+      out.fwd[i] -= s.impact_backward_mps2 * d * hs.sign;
     }
   }
+  return out;
+}
 
-  // ---- pass 2: phone pose on the grid ----
+// The phone's pose on the grid: position (m, ENU) and attitude (phone to world).
+struct PhonePose {
+  std::vector<Vec3> pos;
+  std::vector<Quat> att;
+};
+
+// Pass 2: the trunk, the limb that carries the phone and the mount give the phone's pose.
+PhonePose phone_pose(const SimSettings& s, const GaitGrid& g, const Impact& impact,
+                     std::mt19937_64& tremor_rng, const Quat& random_q) {
   const bool hand_tremor = s.placement == Placement::palm || s.placement == Placement::ear;
   std::array<SineSum, 6> tremor;  // 3 rotation (rad), 3 displacement (m)
   for (std::size_t k = 0; k < 3; ++k) tremor[k] = make_sine_sum(tremor_rng, s.tremor_deg * kDeg, 0.5, 3.0);
@@ -435,13 +455,12 @@ Trace simulate(const SimSettings& s) {
   constexpr double kUpperArm = 0.30;
   const double forearm = std::max(0.05, s.arm_length_m - kUpperArm);
 
-  std::vector<Vec3> pos(n_grid);
-  std::vector<Quat> att(n_grid);
-  for (std::size_t i = 0; i < n_grid; ++i) {
-    const double t = grid_t(i);
-    const PathState& st = state[i];
+  PhonePose pose{std::vector<Vec3>(g.n), std::vector<Quat>(g.n)};
+  for (std::size_t i = 0; i < g.n; ++i) {
+    const double t = g.t(i);
+    const PathState& st = g.state[i];
     const double env = std::abs(st.speed);
-    const double ph = phase[i];
+    const double ph = g.phase[i];
     const Quat heading_q = rot_z(-st.heading_deg * kDeg);
     const double yaw_osc = s.trunk_yaw_deg * kDeg * env * std::sin(ph);
     const double roll_osc = s.trunk_roll_deg * kDeg * env * std::sin(ph);
@@ -450,14 +469,14 @@ Trace simulate(const SimSettings& s) {
 
     // Pelvis in the heading frame (x right, y forward, z up): sway toward the stance leg; fastest
     // at heel strike, slowest at mid-stance; lowest just after heel strike, highest at mid-stance.
-    const Vec3 impact(0.0, impact_fwd[i], impact_up[i]);
+    const Vec3 imp(0.0, impact.fwd[i], impact.up[i]);
     const Vec3 gait =
         Vec3(side * s.sway_amplitude_m * env * std::sin(ph),
              st.speed * s.forward_velocity_amplitude_mps / step_omega *
                  std::sin(2.0 * ph - step_omega * s.forward_velocity_lag_s),
              -s.bounce_amplitude_m * env * std::cos(2.0 * ph - step_omega * s.bounce_lag_s)) +
-        impact;
-    const Vec3 ground = base[i] + Vec3(0.0, 0.0, s.pelvis_height_m);
+        imp;
+    const Vec3 ground = g.base[i] + Vec3(0.0, 0.0, s.pelvis_height_m);
     const Vec3 pelvis = ground + heading_q * gait;
 
     Quat carrier = trunk;
@@ -504,63 +523,86 @@ Trace simulate(const SimSettings& s) {
       }
       case Placement::unknown: break;
     }
-    pos[i] = p;
-    att[i] = (carrier * phone_in_carrier).normalized();
+    pose.pos[i] = p;
+    pose.att[i] = (carrier * phone_in_carrier).normalized();
+  }
+  return pose;
+}
+
+// The exact signals on the grid and their interpolation at any time.
+class PoseSignals {
+ public:
+  PoseSignals(const PhonePose& pose, double h, double gravity_mps2)
+      : pose_(pose), h_(h), n_(pose.pos.size()), force_(n_, Vec3::Zero()), rate_(n_ - 1) {
+    const Vec3 up_g(0.0, 0.0, gravity_mps2);
+    for (std::size_t i = 1; i + 1 < n_; ++i) {  // force_ valid for i in [1, n-2]
+      const Vec3 acc = (pose.pos[i + 1] - 2.0 * pose.pos[i] + pose.pos[i - 1]) / (h * h);
+      force_[i] = pose.att[i].conjugate() * (acc + up_g);
+    }
+    // rate_[i] at t = grid_t(i) + h/2
+    for (std::size_t i = 0; i + 1 < n_; ++i) rate_[i] = rotation_between(pose.att[i], pose.att[i + 1]) / h;
+  }
+  /// m/s^2, phone frame (specific force, no noise).
+  [[nodiscard]] Vec3 force(double t) const {
+    const auto [i, f] = locate(t, 1.0, 1, n_ - 2);
+    return force_[i] + f * (force_[i + 1] - force_[i]);
+  }
+  /// rad/s, phone frame.
+  [[nodiscard]] Vec3 rate(double t) const {
+    const auto [i, f] = locate(t, 0.5, 0, n_ - 1);
+    return rate_[i] + f * (rate_[i + 1] - rate_[i]);
+  }
+  [[nodiscard]] Quat attitude(double t) const {
+    const auto [i, f] = locate(t, 1.0, 0, n_ - 1);
+    return pose_.att[i].slerp(f, pose_.att[i + 1]).normalized();
+  }
+  [[nodiscard]] Vec3 position(double t) const {
+    const auto [i, f] = locate(t, 1.0, 0, n_ - 1);
+    return Vec3(pose_.pos[i] + f * (pose_.pos[i + 1] - pose_.pos[i]));
   }
 
-  // ---- exact signals on the grid ----
-  const Vec3 up_g(0.0, 0.0, s.gravity_mps2);
-  std::vector<Vec3> force(n_grid, Vec3::Zero());  // valid for i in [1, n_grid-2]
-  for (std::size_t i = 1; i + 1 < n_grid; ++i) {
-    const Vec3 acc = (pos[i + 1] - 2.0 * pos[i] + pos[i - 1]) / (h * h);
-    force[i] = att[i].conjugate() * (acc + up_g);
-  }
-  std::vector<Vec3> rate(n_grid - 1);  // rate[i] at t = grid_t(i) + h/2
-  for (std::size_t i = 0; i + 1 < n_grid; ++i) rate[i] = rotation_between(att[i], att[i + 1]) / h;
-
-  auto locate = [&](double t, double shift, std::size_t lo, std::size_t hi) {
-    const double u = std::clamp(t / h + shift, static_cast<double>(lo), static_cast<double>(hi) - 1e-9);
+ private:
+  [[nodiscard]] std::pair<std::size_t, double> locate(double t, double shift, std::size_t lo,
+                                                      std::size_t hi) const {
+    const double u = std::clamp(t / h_ + shift, static_cast<double>(lo), static_cast<double>(hi) - 1e-9);
     const auto i = static_cast<std::size_t>(std::floor(u));
-    return std::pair<std::size_t, double>{i, u - static_cast<double>(i)};
-  };
-  auto attitude_at = [&](double t) {
-    const auto [i, f] = locate(t, 1.0, 0, n_grid - 1);
-    return att[i].slerp(f, att[i + 1]).normalized();
-  };
-  auto position_at = [&](double t) {
-    const auto [i, f] = locate(t, 1.0, 0, n_grid - 1);
-    return Vec3(pos[i] + f * (pos[i + 1] - pos[i]));
-  };
+    return {i, u - static_cast<double>(i)};
+  }
+  const PhonePose& pose_;
+  double h_;
+  std::size_t n_;
+  std::vector<Vec3> force_;
+  std::vector<Vec3> rate_;
+};
 
-  Trace trace;
-  // Accelerometer.
+// Each sensor sampled at its own rate with jitter, noise, bias and (accelerometer) clipping.
+void sample_sensors(const SimSettings& s, const PoseSignals& sig, double total,
+                    std::mt19937_64& accel_rng, std::mt19937_64& gyro_rng,
+                    std::mt19937_64& mag_rng, Trace& trace) {
   for (double t : sample_times(s.accel_rate_hz, s.jitter_s, total, accel_rng)) {
-    const auto [i, f] = locate(t, 1.0, 1, n_grid - 2);
-    Vec3 v = force[i] + f * (force[i + 1] - force[i]) + s.accel_bias_mps2 +
-             noise3(accel_rng, s.accel_noise_mps2);
+    Vec3 v = sig.force(t) + s.accel_bias_mps2 + noise3(accel_rng, s.accel_noise_mps2);
     if (s.accel_saturation_mps2 > 0.0) {
       v = v.cwiseMax(-s.accel_saturation_mps2).cwiseMin(s.accel_saturation_mps2);
     }
     trace.accelerometer.push_back({SensorKind::accelerometer, t, v});
   }
-  // Gyroscope.
   for (double t : sample_times(s.gyro_rate_hz, s.jitter_s, total, gyro_rng)) {
-    const auto [i, f] = locate(t, 0.5, 0, n_grid - 1);
-    const Vec3 v = rate[i] + f * (rate[i + 1] - rate[i]) + s.gyro_bias_radps +
-                   noise3(gyro_rng, s.gyro_noise_radps);
+    const Vec3 v = sig.rate(t) + s.gyro_bias_radps + noise3(gyro_rng, s.gyro_noise_radps);
     trace.gyroscope.push_back({SensorKind::gyroscope, t, v});
   }
-  // Magnetometer.
   const Vec3 earth_enu(s.earth_field_ned_uT.y(), s.earth_field_ned_uT.x(), -s.earth_field_ned_uT.z());
   for (double t : sample_times(s.mag_rate_hz, s.jitter_s, total, mag_rng)) {
-    const Vec3 p = position_at(t);
+    const Vec3 p = sig.position(t);
     Vec3 b = earth_enu;
     for (const Dipole& d : s.dipoles) b += dipole_field_uT(p - d.position_m, d.moment_Am2);
-    const Vec3 v = attitude_at(t).conjugate() * b + s.mag_bias_uT + noise3(mag_rng, s.mag_noise_uT);
+    const Vec3 v = sig.attitude(t).conjugate() * b + s.mag_bias_uT + noise3(mag_rng, s.mag_noise_uT);
     trace.magnetometer.push_back({SensorKind::magnetometer, t, v});
   }
+}
 
-  // Truth every 0.1 s.
+// Truth every 0.1 s: walking heading, validity, local walking direction, device heading.
+std::vector<TruthRow> truth_rows(const Timeline& timeline, const PoseSignals& sig, double total) {
+  std::vector<TruthRow> rows;
   double last_sign = 1.0;
   for (std::size_t k = 0;; ++k) {
     const double t = static_cast<double>(k) * kTruthDt;
@@ -568,7 +610,7 @@ Trace simulate(const SimSettings& s) {
     const PathState st = timeline.at(t);
     if (std::abs(st.speed) > 1e-9) last_sign = st.speed > 0.0 ? 1.0 : -1.0;
     const double walk_deg = wrap360(st.heading_deg + (last_sign < 0.0 ? 180.0 : 0.0));
-    const Quat q = attitude_at(t);
+    const Quat q = sig.attitude(t);
     const Vec3 travel(std::sin(walk_deg * kDeg), std::cos(walk_deg * kDeg), 0.0);
     const Vec3 y_world = q * Vec3::UnitY();
     TruthRow row;
@@ -577,13 +619,13 @@ Trace simulate(const SimSettings& s) {
     row.valid = std::abs(st.speed) >= kValidMinSpeed && std::abs(st.turn_rate_dps) < kValidMaxTurnRate;
     row.local = (q.conjugate() * travel).normalized();
     row.device_heading_deg = wrap360(std::atan2(y_world.x(), y_world.y()) / kDeg);
-    trace.truth.push_back(row);
+    rows.push_back(row);
   }
-  trace.has_truth = true;
-  for (const HeelStrike& hs : strikes) trace.steps.push_back(hs.t);
-  trace.has_steps = true;
+  return rows;
+}
 
-  TraceMeta& m = trace.meta;
+TraceMeta sim_meta(const SimSettings& s, const std::vector<PathSegment>& path) {
+  TraceMeta m;
   m.dataset = "sim";
   m.trace = "sim_" + std::string(to_string(s.placement)) + "_seed" + std::to_string(s.seed);
   m.device = "simulated phone";
@@ -601,6 +643,37 @@ Trace simulate(const SimSettings& s) {
   m.truth_kind = "sim";
   m.licence = "generated by walkcompass simulate";
   m.notes = notes_of(s, path);
+  return m;
+}
+
+}  // namespace
+
+Trace simulate(const SimSettings& s) {
+  const std::vector<PathSegment> path = s.path.empty() ? parse_path("straight", s.duration_s) : s.path;
+  validate(s, path);
+  const Timeline timeline(path, s);
+  const double total = timeline.total();
+  check(total <= kMaxDuration, "the walk must not be longer than 3600 s");
+
+  // Independent random streams, so that e.g. the noise level does not change the gait.
+  std::mt19937_64 master(s.seed);
+  std::mt19937_64 gait_rng(master()), tremor_rng(master()), orient_rng(master()),
+      accel_rng(master()), gyro_rng(master()), mag_rng(master());
+
+  const GaitGrid grid = walk_grid(s, timeline, total, gait_rng);
+  const Quat random_q = random_rotation(orient_rng);  // always drawn: the stream stays the same
+  const std::vector<HeelStrike> strikes = heel_strikes(grid, total);
+  const Impact impact = impact_displacement(s, grid, strikes);
+  const PhonePose pose = phone_pose(s, grid, impact, tremor_rng, random_q);
+  const PoseSignals signals(pose, grid.h, s.gravity_mps2);
+
+  Trace trace;
+  sample_sensors(s, signals, total, accel_rng, gyro_rng, mag_rng, trace);
+  trace.truth = truth_rows(timeline, signals, total);
+  trace.has_truth = true;
+  for (const HeelStrike& hs : strikes) trace.steps.push_back(hs.t);
+  trace.has_steps = true;
+  trace.meta = sim_meta(s, path);
   return trace;
 }
 
