@@ -2,12 +2,14 @@
 #include "walkcompass/io/trace_io.hpp"
 
 #include <algorithm>
+#include <cmath>
 #include <filesystem>
 #include <functional>
 #include <optional>
 #include <fstream>
 #include <nlohmann/json.hpp>
 #include <ostream>
+#include <sstream>
 #include <stdexcept>
 #include <system_error>
 #include <utility>
@@ -68,6 +70,18 @@ std::vector<Row> read_rows(CsvReader& r, detail::RowLog& log, Parse parse) {
   return out;
 }
 
+// Truth that cannot be true is rejected like any bad row (named by file and line, counted):
+// headings outside [0, 360] degrees, a local direction that is not a unit vector (FORMAT.md:
+// "unit, horizontal"; |length - 1| above kTruthUnitTolerance).
+constexpr double kTruthUnitTolerance = 0.01;
+
+std::string truth_number(double v) {
+  std::ostringstream s;
+  s.precision(6);
+  s << v;
+  return s.str();
+}
+
 std::vector<TruthRow> read_truth(const std::string& path, InputSummary& summary, bool strict) {
   CsvReader r = CsvReader::from_file(path);
   const std::size_t n = r.read_header(
@@ -77,6 +91,10 @@ std::vector<TruthRow> read_truth(const std::string& path, InputSummary& summary,
   return read_rows<TruthRow>(r, log, [&](TruthRow& row, double& t) {
     row.t = t = r.number(0);
     row.walk_heading_deg = r.number(1);
+    if (!(row.walk_heading_deg >= 0.0 && row.walk_heading_deg <= 360.0)) {
+      r.fail_row("implausible truth", "walk_heading_deg must be in [0, 360] degrees, found " +
+                                          truth_number(row.walk_heading_deg));
+    }
     const std::string_view valid = r.field(2);
     if (valid == "1") {
       row.valid = true;
@@ -89,8 +107,18 @@ std::vector<TruthRow> read_truth(const std::string& path, InputSummary& summary,
       // The three local_* fields are either all empty (no local truth at this row) or all set.
       const bool any = !r.field_empty(3) || !r.field_empty(4) || !r.field_empty(5);
       if (any) row.local = Vec3(r.number(3), r.number(4), r.number(5));
+      if (row.local && !(std::abs(row.local->norm() - 1.0) <= kTruthUnitTolerance)) {
+        r.fail_row("implausible truth",
+                   "local_x,local_y,local_z must be a unit vector (length 1 +- " +
+                       truth_number(kTruthUnitTolerance) + "), found length " +
+                       truth_number(row.local->norm()));
+      }
     }
     if (n >= 7 && !r.field_empty(6)) row.device_heading_deg = r.number(6);
+    if (row.device_heading_deg && !(*row.device_heading_deg >= 0.0 && *row.device_heading_deg <= 360.0)) {
+      r.fail_row("implausible truth", "device_heading_deg must be in [0, 360] degrees, found " +
+                                          truth_number(*row.device_heading_deg));
+    }
   });
 }
 

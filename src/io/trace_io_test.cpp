@@ -597,6 +597,35 @@ TEST(ReadTraceErrors, TruthLocalPartlyEmpty) {
   expect_error(read_error(d.str()), d.file("truth.csv"), 2, "empty field in column 'local_y'");
 }
 
+TEST(ReadTraceErrors, TruthImplausibleRejected) {
+  TempDir d;
+  d.write("accelerometer.csv", kAcc);
+  const std::string head = "t,walk_heading_deg,valid,local_x,local_y,local_z,device_heading_deg\n";
+  d.write("truth.csv", head + "0,1,1,0,1,0,5\n0.1,1,1,0,2,0,5\n");
+  expect_error(read_error(d.str()), d.file("truth.csv"), 3, "unit vector");
+  d.write("truth.csv", head + "0,1,1,0,1,0,5\n0.1,1,1,0,1,0,5\n0.2,-3,1,0,1,0,5\n");
+  expect_error(read_error(d.str()), d.file("truth.csv"), 4, "walk_heading_deg must be in [0, 360]");
+  d.write("truth.csv", head + "0,1,1,0,1,0,400\n");
+  expect_error(read_error(d.str()), d.file("truth.csv"), 2, "device_heading_deg must be in [0, 360]");
+}
+
+TEST(ReadTrace, TruthImplausibleRowsCounted) {
+  TempDir d;
+  d.write("accelerometer.csv", kAcc);
+  d.write("truth.csv",
+          "t,walk_heading_deg,valid,local_x,local_y,local_z\n0,1,1,0,1,0\n0.1,1,1,0.5,0.5,0\n"
+          "0.2,2,1,0.6,0.8,0\n");
+  io::InputSummary summary;
+  io::ReadOptions o;
+  o.summary = &summary;
+  const Trace t = io::read_trace(d.str(), o);
+  ASSERT_EQ(t.truth.size(), 2U);  // the row of length 0.71 is left out
+  EXPECT_EQ(t.truth[1].t, 0.2);
+  const io::StreamSummary* s = summary.find("truth");
+  ASSERT_NE(s, nullptr);
+  EXPECT_EQ(s->rejected, 1U);
+}
+
 // ---- writing --------------------------------------------------------------------------------
 
 TEST(WriteTrace, RoundTrip) {
