@@ -28,7 +28,6 @@ constexpr double kValidMaxTurnRate = 45.0;  // deg/s
 // Geometry of the body (carrier frames: x right, y forward, z up), metres.
 constexpr double kHipHalfWidth = 0.09;
 constexpr double kPocketForward = 0.07;
-constexpr double kPocketBelowHip = 0.20;
 constexpr double kShoulderHalfWidth = 0.20;
 constexpr double kShoulderAbovePelvis = 0.45;
 constexpr double kHeadAbovePelvis = 0.60;
@@ -256,6 +255,8 @@ void validate(const SimSettings& s, const std::vector<PathSegment>& path) {
   check(s.accel_noise_mps2 >= 0.0 && s.gyro_noise_radps >= 0.0 && s.mag_noise_uT >= 0.0,
         "noise std must be >= 0");
   check(s.accel_saturation_mps2 >= 0.0, "accelerometer saturation must be >= 0 (0 = off)");
+  check(s.pocket_depth_m >= 0.0 && s.pocket_depth_m <= 0.6, "pocket depth must be in [0, 0.6] m");
+  check(std::isfinite(s.arm_swing_phase_deg), "arm swing phase must be finite");
   check(!path.empty(), "empty path");
   for (const PathSegment& p : path) {
     check(std::isfinite(p.duration_s) && p.duration_s > 0.0, "path segment durations must be > 0 s");
@@ -283,6 +284,9 @@ std::string notes_of(const SimSettings& s, const std::vector<PathSegment>& path)
     << s.mag_noise_uT << " uT; bias accel " << vec_str(s.accel_bias_mps2) << " m/s^2, gyro "
     << vec_str(s.gyro_bias_radps) << " rad/s, mag " << vec_str(s.mag_bias_uT) << " uT";
   if (s.accel_saturation_mps2 > 0.0) o << "; accel clipped at +-" << s.accel_saturation_mps2 << " m/s^2";
+  // Said only when not the default, so that a default walk's notes stay as they were.
+  if (s.arm_swing_phase_deg != 0.0) o << "; arm swing phase " << s.arm_swing_phase_deg << " deg";
+  if (s.pocket_depth_m != 0.20) o << "; pocket depth " << s.pocket_depth_m << " m";
   o << "; Earth field NED " << vec_str(s.earth_field_ned_uT) << " uT";
   if (s.dipoles.empty()) {
     o << "; no magnetic interferers";
@@ -498,11 +502,11 @@ PhonePose phone_pose(const SimSettings& s, const GaitGrid& g, const Impact& impa
         const double thigh = env * hip_flexion(ph + kThighLead);  // flexion: the knee forward
         carrier = trunk * rot_x(thigh);
         p = pelvis + trunk * Vec3(side * kHipHalfWidth, 0.0, 0.0) +
-            carrier * Vec3(0.0, kPocketForward, -kPocketBelowHip);
+            carrier * Vec3(0.0, kPocketForward, -s.pocket_depth_m);
         break;
       }
       case Placement::swing: {
-        const double arm = s.arm_swing_deg * kDeg * env * std::sin(ph);  // + = forward
+        const double arm = s.arm_swing_deg * kDeg * env * std::sin(ph + s.arm_swing_phase_deg * kDeg);  // + = forward
         const double elbow = env * (s.elbow_flexion_deg * kDeg + s.elbow_gain * arm);
         const double twist = s.wrist_twist_deg * kDeg * env * std::sin(ph);
         const Quat upper = trunk * rot_x(arm);

@@ -1,5 +1,6 @@
 // walkcompass simulate -o DIR: a synthetic walk with exact ground truth, as a trace directory.
 #include <cstddef>
+#include <filesystem>
 #include <cstdint>
 #include <iostream>
 #include <memory>
@@ -10,6 +11,7 @@
 
 #include "commands.hpp"
 #include "walkcompass/io/trace_io.hpp"
+#include "walkcompass/sim/population.hpp"
 #include "walkcompass/sim/simulator.hpp"
 
 namespace walkcompass::cli {
@@ -36,6 +38,7 @@ struct SimArgs {
   double saturation = 0.0;
   std::vector<double> earth_field{23.0, 1.0, 40.0};
   std::vector<std::string> dipoles;
+  std::size_t population = 0;  ///< walkers to draw (0: one walker, the settings as given)
 };
 
 Vec3 one_or_three(const std::vector<double>& v, const std::string& option) {
@@ -96,6 +99,29 @@ sim::SimSettings make_sim_settings(const SimArgs& a) {
   s.earth_field_ned_uT = Vec3(a.earth_field[0], a.earth_field[1], a.earth_field[2]);
   for (const std::string& d : a.dipoles) s.dipoles.push_back(parse_dipole(d));
   return s;
+}
+
+// `simulate --population N`: N walkers drawn from the seed, each written as OUTPUT/NAME.
+void write_population(const SimArgs& a, const sim::SimSettings& base) {
+  const auto members = sim::draw_population(base, a.population, a.seed);
+  std::size_t steps = 0;
+  for (const auto& m : members) {
+    Trace trace;
+    try {
+      trace = sim::simulate(m.settings);
+    } catch (const std::invalid_argument& e) {
+      throw CLI::ValidationError("simulate", m.name + ": " + e.what());
+    }
+    trace.meta.dataset = "sim-population";
+    trace.meta.trace = m.name;
+    trace.meta.placement_detail = m.description;
+    io::write_trace(trace, (std::filesystem::path(a.output) / m.name).string());
+    steps += trace.steps.size();
+  }
+  std::cerr << "walkcompass: wrote " << members.size() << " walkers under " << a.output
+            << " (placements palm, pocket, swing, ear in turn; path "
+            << sim::describe_path(base.path) << ", population seed " << a.seed << "): " << steps
+            << " heel strikes\n";
 }
 
 }  // namespace
@@ -201,8 +227,18 @@ void register_simulate(CLI::App& app) {
                   "start, on the ground) and moment in A*m^2 (a steel beam ~ 1-50); repeatable")
       ->expected(1)
       ->take_all();
+  cmd->add_option("--population", a->population,
+                  "write N walkers instead of one, each its own trace directory under --output\n"
+                  "(pop-0001-palm, ...): gait, arm, grip and pocket drawn from the --seed, the\n"
+                  "placements palm, pocket, swing, ear in turn; --path, sensor and field options\n"
+                  "apply to all (docs/research/generalisation.md lists the ranges)")
+      ->check(CLI::Range(1, 100000));
   cmd->callback([a] {
     const sim::SimSettings settings = make_sim_settings(*a);
+    if (a->population > 0) {
+      write_population(*a, settings);
+      return;
+    }
     Trace trace;
     try {
       trace = sim::simulate(settings);

@@ -114,6 +114,9 @@ struct SimSettings {
   /// back) at the other heel strike; most forward at its leg's mid-stance, most backward at its
   /// leg's mid-swing.
   double arm_swing_deg = 14.0;
+  /// deg, the arm's swing advanced by this much of a stride (360 deg) from the timing above
+  /// (swing) (0): walkers differ in how the arm's swing is phased to the legs.
+  double arm_swing_phase_deg = 0.0;
   double arm_length_m = 0.65;         ///< m, shoulder to phone (swing) (0.65; upper arm 0.3)
   /// deg, elbow flexion when the arm hangs vertically (swing) (15); it adds elbow_gain times the
   /// arm angle (0.6): the elbow bends more in front, so the hand is higher in front than behind.
@@ -128,6 +131,8 @@ struct SimSettings {
   /// m, palm phone relative to the pelvis in the trunk frame (x right, y fwd, z up)
   /// (default (0, 0.30, 0.35)).
   Vec3 palm_offset_m = Vec3(0.0, 0.30, 0.35);
+  /// m, pocket below the hip joint along the thigh (pocket) (0.20): a deep or a shallow pocket.
+  double pocket_depth_m = 0.20;
 
   // ---- phone ------------------------------------------------------------------------------
   Placement placement = Placement::palm;  ///< palm | pocket | swing | ear (palm)
