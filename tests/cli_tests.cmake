@@ -266,3 +266,25 @@ add_test(NAME cli.convert_eval_same_ms_ilc COMMAND sh ${EVAL_RVN} ${WC}
 set_tests_properties(cli.convert_eval_same_ms_ilc PROPERTIES LABELS "cli;real" SKIP_RETURN_CODE 77
   PASS_REGULAR_EXPRESSION "same table.*\\| ms-ilc +\\| palm +\\| dist +\\| complementary(\\+robust)? +\\| +1 \\| +17 \\|")
 
+
+# ---- walkcompass eval: generalisation (docs/research/generalisation.md) ----------------------
+# Nothing could be scored: every truth row of a copy of the sample is rejected (local direction
+# of length 2), each named with file and line; eval says so and exits 1.
+set(NOSCORE ${CMAKE_CURRENT_BINARY_DIR}/eval_nothing_scored)
+add_test(NAME cli.eval_nothing_scored COMMAND sh -c
+  "rm -rf \"$2\" && mkdir -p \"$2\" && cp \"$1\"/*.csv \"$1\"/meta.json \"$2\"/ && printf 't,walk_heading_deg,valid,local_x,local_y,local_z\\n0,10,1,0,2,0\\n0.1,10,1,0,2,0\\n' > \"$2\"/truth.csv && \"$0\" eval \"$2\" 2>&1; echo exit=$?"
+  ${WC} ${SAMPLE} ${NOSCORE})
+set_tests_properties(cli.eval_nothing_scored PROPERTIES LABELS cli PASS_REGULAR_EXPRESSION
+  "truth: read 2, used 0, rejected 2.*implausible truth, lines 2, 3: local_x,local_y,local_z must be a unit vector.*nothing could be scored \\(no valid truth row.*1 evaluated \\(1 with nothing scored\\).*2 truth row\\(s\\) rejected.*error: nothing could be scored.*exit=1")
+# The phone compass column, --by-walker and --remount on the sample (pocket, one walker).
+add_test(NAME cli.eval_generalisation COMMAND sh -c
+  "\"$0\" eval \"$1\" --by-walker --remount 2 --remount-seed 3 2>/dev/null; echo exit=$?" ${WC} ${SAMPLE})
+set_tests_properties(cli.eval_generalisation PROPERTIES LABELS cli PASS_REGULAR_EXPRESSION
+  "phone compass, deg.*## Re-mounting \\(2 rotations, seed 3\\).*\\| pocket +\\| classifier +\\| +1 \\| +2 \\|.*\\| pocket +\\| meta +\\| +1 \\| +2 \\|.*exit=0")
+# simulate --population: N trace directories, one per walker, that eval scores per placement.
+set(POP ${CMAKE_CURRENT_BINARY_DIR}/sim_population)
+add_test(NAME cli.simulate_population COMMAND sh -c
+  "rm -rf \"$1\" && \"$0\" simulate --population 4 --seed 5 --path stand:1,walk:12,stand:1 -o \"$1\" 2>&1 && ls \"$1\" | tr '\\n' ' ' && \"$0\" eval \"$1\" --placement meta 2>/dev/null | grep -E '^\\| sim-population +\\| [a-z]+ +\\| walkcompass'"
+  ${WC} ${POP})
+set_tests_properties(cli.simulate_population PROPERTIES LABELS cli PASS_REGULAR_EXPRESSION
+  "wrote 4 walkers.*pop-0001-palm pop-0002-pocket pop-0003-swing pop-0004-ear .*sim-population +\\| ear .*sim-population +\\| palm .*sim-population +\\| pocket .*sim-population +\\| swing ")

@@ -109,6 +109,14 @@ std::string fmt(double v, int decimals) {
 std::string pct(double share_value) { return fmt(100.0 * share_value, 1); }
 std::string num(std::size_t v) { return std::to_string(v); }
 
+// A group's placement column: the label, then its os and walker when split by them.
+std::string group_label(const std::string& placement, const std::string& os, const std::string& walker) {
+  std::string s = placement;
+  if (!os.empty()) s += " (" + os + ")";
+  if (!walker.empty()) s += " [" + walker + "]";
+  return s;
+}
+
 std::vector<std::string> stats_cells(const ErrorStats& s) {
   return {num(s.n),          fmt(s.median, 1),          fmt(s.p75, 1),
           fmt(s.p90, 1),     pct(s.flip_share),         "",  // coverage filled by the caller
@@ -235,21 +243,23 @@ void merge_baseline(TraceResult& r, const TraceResult& baseline) {
   }
 }
 
-std::vector<HeadingGroup> aggregate_heading(const std::vector<TraceResult>& traces) {
+std::vector<HeadingGroup> aggregate_heading(const std::vector<TraceResult>& traces, bool by_walker) {
   struct Pool {
     HeadingGroup g;
-    std::vector<double> h, c, no, cno, b, bno, loc;
+    std::vector<double> h, c, no, cno, b, bno, loc, pc;
     std::size_t fix = 0, in_sigma = 0, with_sigma = 0;
   };
-  std::map<std::tuple<std::string, std::string, std::string>, Pool> pools;
+  std::map<std::tuple<std::string, std::string, std::string, std::string>, Pool> pools;
   for (const auto& t : traces) {
     if (t.heading_scored.empty()) continue;
     const std::string dist =
         !t.magnetic_disturbance ? std::string("-") : (*t.magnetic_disturbance ? "dist" : "nodist");
-    Pool& p = pools[{t.dataset, t.placement_label, dist}];
+    const std::string walker = by_walker ? t.walker : std::string();
+    Pool& p = pools[{t.dataset, t.placement_label, dist, walker}];
     p.g.dataset = t.dataset;
     p.g.placement_label = t.placement_label;
     p.g.disturbance = dist;
+    p.g.walker = walker;
     add_source(p.g.north_source, t.north_source);
     ++p.g.traces;
     for (const auto& s : t.heading_scored) {
@@ -260,6 +270,7 @@ std::vector<HeadingGroup> aggregate_heading(const std::vector<TraceResult>& trac
       if (s.baseline_error_deg) p.b.push_back(*s.baseline_error_deg);
       if (s.baseline_north_only_error_deg) p.bno.push_back(*s.baseline_north_only_error_deg);
       if (s.local_error_deg) p.loc.push_back(*s.local_error_deg);
+      if (s.phone_compass_error_deg) p.pc.push_back(*s.phone_compass_error_deg);
       p.fix += s.magnetic_fix ? 1 : 0;
       if (s.sigma_deg) {
         ++p.with_sigma;
@@ -277,6 +288,7 @@ std::vector<HeadingGroup> aggregate_heading(const std::vector<TraceResult>& trac
     p.g.baseline = heading_stats(p.b);
     p.g.baseline_north_only = heading_stats(p.bno);
     p.g.local = heading_stats(p.loc);
+    p.g.phone_compass = heading_stats(p.pc);
     p.g.fix_share = share(p.fix, p.h.size());
     p.g.sigma_coverage = share(p.in_sigma, p.with_sigma);
     out.push_back(std::move(p.g));
@@ -455,6 +467,7 @@ TraceResult describe_trace(const Trace& trace, const std::vector<StepEvent>& eve
                                                          : trace.meta.placement_label;
   r.meta_placement = trace.meta.placement;
   r.os = trace.meta.os;
+  r.walker = walker_of(r.dataset, r.trace);
   r.has_truth = trace.has_truth;
   r.has_steps = trace.has_steps;
   r.events = events.size();
@@ -574,6 +587,14 @@ void score_heading(const Trace& trace, const std::vector<StepEvent>& events,
       h.compass_error_deg = std::abs(wrap_deg(*e.compass_heading_deg - ta->walk_heading_deg));
     }
     if (ta->local && e.local) h.local_error_deg = horizontal_angle_deg(*e.local, *ta->local, e.gravity_dir);
+    if (e.compass_heading_deg && e.local) {
+      // heading(y) = heading(local) + the clockwise angle from local to y.
+      const double to_y = clockwise_deg(*e.local, Vec3::UnitY(), e.gravity_dir);
+      if (!std::isnan(to_y)) {
+        h.phone_compass_error_deg =
+            std::abs(wrap_deg(*e.compass_heading_deg + to_y - ta->walk_heading_deg));
+      }
+    }
     if (ta->local && e.north_device && e.local) {
       const double decl =
           *e.heading_deg - clockwise_deg(*e.north_device, *e.local, e.gravity_dir);
@@ -621,6 +642,23 @@ TraceResult evaluate_trace(const Trace& trace, const std::vector<StepEvent>& eve
   return r;
 }
 
+bool anything_scored(const TraceResult& r) {
+  const bool steps = r.step_match && r.step_match->true_positives + r.step_match->false_negatives > 0;
+  return !r.scored.empty() || !r.heading_scored.empty() || r.coverage.valid_rows > 0 || steps;
+}
+
+std::string why_nothing_scored(const TraceResult& r) {
+  std::ostringstream s;
+  if (r.has_truth) {
+    s << "no valid truth row to score against";
+  } else {
+    s << "no truth.csv";
+  }
+  if (r.has_steps) s << ", no reference step in steps.csv";
+  s << "; " << r.events << " step event(s)";
+  return s.str();
+}
+
 double sigma_coverage(const std::vector<ScoredEvent>& scored) {
   std::size_t with = 0, in = 0;
   for (const auto& s : scored) {
@@ -640,13 +678,15 @@ std::vector<GroupResult> aggregate(const std::vector<TraceResult>& traces,
     std::map<std::string, std::pair<std::vector<double>, std::vector<char>>> errors;
     std::size_t with_sigma = 0, in_sigma = 0;
   };
-  std::map<std::tuple<std::string, std::string, std::string>, Pool> pools;
+  std::map<std::tuple<std::string, std::string, std::string, std::string>, Pool> pools;
   for (const auto& t : traces) {
     const std::string os = options.split_by_os ? t.os : std::string();
-    Pool& p = pools[{t.dataset, t.placement_label, os}];
+    const std::string walker = options.by_walker ? t.walker : std::string();
+    Pool& p = pools[{t.dataset, t.placement_label, os, walker}];
     p.g.dataset = t.dataset;
     p.g.placement_label = t.placement_label;
     p.g.os = os;
+    p.g.walker = walker;
     ++p.g.traces;
     if (t.has_local_truth) ++p.g.traces_with_local_truth;
     p.g.coverage.valid_rows += t.coverage.valid_rows;
@@ -726,7 +766,7 @@ void print_local_table(std::ostream& out, const std::vector<GroupResult>& groups
   Table table(header, right);
   for (const auto& g : groups) {
     if (g.coverage.valid_rows == 0 && g.methods.empty()) continue;  // e.g. step-only groups
-    const std::string placement = g.os.empty() ? g.placement_label : g.placement_label + " (" + g.os + ")";
+    const std::string placement = group_label(g.placement_label, g.os, g.walker);
     std::vector<std::string> methods = g.method_order;
     if (methods.empty()) methods.emplace_back(kMethodWalkCompass);  // heading-only truth: coverage
     for (const auto& name : methods) {
@@ -807,7 +847,7 @@ void print_step_table(std::ostream& out, const std::vector<GroupResult>& groups,
     const StepMatch& m = *g.step_match;
     accumulate(all, m);
     all_traces += g.step_traces;
-    table.add({g.dataset, g.os.empty() ? g.placement_label : g.placement_label + " (" + g.os + ")",
+    table.add({g.dataset, group_label(g.placement_label, g.os, g.walker),
                num(g.step_traces), num(g.true_steps), num(g.detected_steps), num(m.true_positives),
                pct(m.precision()), pct(m.recall()), pct(m.f1()), fmt(1000.0 * median(m.offsets), 0),
                fmt(1000.0 * percentile(m.offsets, 25.0), 0) + ".." +
@@ -830,24 +870,30 @@ void print_heading_table(std::ostream& out, const std::vector<HeadingGroup>& gro
   out << "Global walking heading error, degrees: |heading - truth walk_heading_deg| wrapped to "
          "[0, 180] at step events with a heading and valid truth (median / p75 / p90). compass = "
          "the same walking direction with the raw compass as north; complementary = with the gyro "
-         "+ compass complementary baseline (tau 10 s) as north, at the same events. north only = "
+         "+ compass complementary baseline (tau 10 s) as north, at the same events; phone compass "
+         "= the naive answer of a compass app, the device y axis on the horizontal with the "
+         "tilt-compensated compass and the declination, at the same events. north only = "
          "the true local "
          "direction (truth local_*) with the event's north (traces with local truth); local = "
          "the local direction's own error at the same events (what the heading owes to it). fix % = "
          "share of those events with a magnetic update at most the fix age old; in 1σ % = share "
          "with error <= the stated 1-sigma.\n\n";
   Table table({"dataset", "placement", "disturbance", "north", "traces", "n", "heading, deg",
-               "compass, deg", "complementary, deg", "north only, deg", "compass north only, deg",
-               "complementary north only, deg", "local, deg", "fix %", "in 1σ %"},
-              {false, false, false, false, true, true, true, true, true, true, true, true, true, true, true});
+               "compass, deg", "complementary, deg", "phone compass, deg", "north only, deg",
+               "compass north only, deg", "complementary north only, deg", "local, deg", "fix %",
+               "in 1σ %"},
+              {false, false, false, false, true, true, true, true, true, true, true, true, true, true,
+               true, true});
   auto triple = [](const HeadingStats& s) {
     return s.n == 0 ? std::string("-")
                     : fmt(s.median, 1) + " / " + fmt(s.p75, 1) + " / " + fmt(s.p90, 1);
   };
   for (const auto& g : groups) {
-    table.add({g.dataset, g.placement_label, g.disturbance, g.north_source.empty() ? "-" : g.north_source,
+    table.add({g.dataset, group_label(g.placement_label, "", g.walker), g.disturbance,
+               g.north_source.empty() ? "-" : g.north_source,
                num(g.traces), num(g.heading.n), triple(g.heading), triple(g.compass),
-               triple(g.baseline), triple(g.north_only), triple(g.compass_north_only),
+               triple(g.baseline), triple(g.phone_compass), triple(g.north_only),
+               triple(g.compass_north_only),
                triple(g.baseline_north_only), triple(g.local), pct(g.fix_share),
                pct(g.sigma_coverage)});
   }
@@ -889,6 +935,120 @@ void print_confusion(std::ostream& out, const ConfusionMatrix& m) {
   table_of(m.per_event).print(out);
 }
 
+// ---- generalisation: walkers, re-mounting ---------------------------------------------------
+
+std::string walker_of(const std::string& dataset, const std::string& trace) {
+  const auto field = [&trace](std::size_t k) {  // the k-th '_'-separated field
+    std::size_t a = 0;
+    for (std::size_t i = 0; i < k; ++i) {
+      a = trace.find('_', a);
+      if (a == std::string::npos) return std::string();
+      ++a;
+    }
+    return trace.substr(a, trace.find('_', a) - a);
+  };
+  if (dataset == "inria-attitude") return field(0);
+  if (dataset == "oxford-steps") return field(1);
+  if (dataset == "nju-pdr") {
+    const std::size_t p = trace.find("Walk-");
+    if (p == std::string::npos) return {};
+    const std::size_t a = p + 5;
+    const std::size_t b = trace.find('-', a);
+    return "member " + trace.substr(a, b == std::string::npos ? std::string::npos : b - a);
+  }
+  return {};
+}
+
+std::vector<RemountGroup> aggregate_remount(const std::vector<RemountRun>& runs,
+                                            const EvalSettings& settings) {
+  struct Pool {
+    RemountGroup g;
+    std::set<std::string> traces;
+    // per mount: errors, straight flags, events, events agreeing with meta.json
+    std::map<std::size_t, std::pair<std::vector<double>, std::vector<char>>> errors;
+    std::map<std::size_t, std::pair<std::size_t, std::size_t>> agree;
+    bool known = false;  // meta.json's placement is one the classifier knows
+  };
+  std::map<std::tuple<std::string, std::string, std::string>, Pool> pools;
+  for (const auto& run : runs) {
+    const TraceResult& t = run.result;
+    Pool& p = pools[{t.dataset, t.placement_label, run.mode}];
+    p.g.dataset = t.dataset;
+    p.g.placement_label = t.placement_label;
+    p.g.mode = run.mode;
+    p.traces.insert(t.path);
+    p.g.mounts = std::max(p.g.mounts, run.mount);
+    auto& e = p.errors[run.mount];
+    for (const auto& s : t.scored) {
+      e.first.push_back(s.error_deg);
+      e.second.push_back(s.straight ? 1 : 0);
+    }
+    auto& a = p.agree[run.mount];
+    a.first += t.events;
+    if (t.meta_placement != Placement::unknown) {
+      p.known = true;
+      a.second += t.placement_counts[placement_index(t.meta_placement)];
+    }
+  }
+  std::vector<RemountGroup> out;
+  for (auto& [key, p] : pools) {
+    (void)key;
+    p.g.traces = p.traces.size();
+    std::vector<double> all;
+    std::vector<char> all_s;
+    p.g.median_min = p.g.median_max = kNaN;
+    p.g.agree_recorded = p.g.agree_min = p.g.agree_max = kNaN;
+    for (const auto& [mount, ev] : p.errors) {
+      const ErrorStats st = error_stats(ev.first, ev.second, settings.flip_threshold_deg);
+      const auto& a = p.agree[mount];
+      const double agree = p.known ? share(a.second, a.first) : kNaN;
+      if (mount == 0) {
+        p.g.recorded = st;
+        p.g.agree_recorded = agree;
+        continue;
+      }
+      all.insert(all.end(), ev.first.begin(), ev.first.end());
+      all_s.insert(all_s.end(), ev.second.begin(), ev.second.end());
+      const auto lower = [](double& m, double v) { if (!std::isnan(v) && (std::isnan(m) || v < m)) m = v; };
+      const auto upper = [](double& m, double v) { if (!std::isnan(v) && (std::isnan(m) || v > m)) m = v; };
+      lower(p.g.median_min, st.median);
+      upper(p.g.median_max, st.median);
+      lower(p.g.agree_min, agree);
+      upper(p.g.agree_max, agree);
+    }
+    p.g.remounted = error_stats(all, all_s, settings.flip_threshold_deg);
+    out.push_back(std::move(p.g));
+  }
+  return out;
+}
+
+void print_remount_table(std::ostream& out, const std::vector<RemountGroup>& groups) {
+  out << "Local walking direction error under re-mounting, degrees: every walk scored again with "
+         "the phone's frame turned by each of the drawn rotations (every sensor vector and the "
+         "truth's local direction; palm: quarter turns about the screen normal plus tilt, others: "
+         "any rotation). recorded = as recorded; remounted = pooled over the mounts; per-mount "
+         "median min..max = the spread; placement right % = share of step events the estimator "
+         "placed as meta.json says (recorded; min..max over mounts).\n\n";
+  Table table({"dataset", "placement", "placement from", "traces", "mounts", "recorded median",
+               "remounted median / p75 / p90", "remounted >90° %", "per-mount median min..max",
+               "placement right %, recorded", "placement right % min..max"},
+              {false, false, false, true, true, true, true, true, true, true, true});
+  for (const auto& g : groups) {
+    if (g.recorded.n == 0 && g.remounted.n == 0) continue;
+    table.add({g.dataset, g.placement_label, g.mode, num(g.traces), num(g.mounts),
+               fmt(g.recorded.median, 1),
+               fmt(g.remounted.median, 1) + " / " + fmt(g.remounted.p75, 1) + " / " +
+                   fmt(g.remounted.p90, 1),
+               pct(g.remounted.flip_share), fmt(g.median_min, 1) + ".." + fmt(g.median_max, 1),
+               pct(g.agree_recorded), pct(g.agree_min) + ".." + pct(g.agree_max)});
+  }
+  if (table.empty()) {
+    out << "(no trace with local truth)\n";
+    return;
+  }
+  table.print(out);
+}
+
 // ---- JSON ------------------------------------------------------------------------------------
 
 namespace {
@@ -915,6 +1075,7 @@ nlohmann::json json_of(const GroupResult& g) {
                        {"coverage", json_of(g.coverage)},
                        {"local_sigma_coverage", jnum(g.local_sigma_coverage)}};
   if (!g.os.empty()) jg["os"] = g.os;
+  if (!g.walker.empty()) jg["walker"] = g.walker;
   if (g.step_match) {
     jg["steps"] = json_of(*g.step_match);
     jg["steps"]["traces"] = g.step_traces;
@@ -956,6 +1117,7 @@ nlohmann::json json_heading_events(const TraceResult& t) {
                    {"sigma_deg", opt(e.sigma_deg)},
                    {"compass_error_deg", opt(e.compass_error_deg)},
                    {"complementary_error_deg", opt(e.baseline_error_deg)},
+                   {"phone_compass_error_deg", opt(e.phone_compass_error_deg)},
                    {"north_only_error_deg", opt(e.north_only_error_deg)},
                    {"north_only_signed_deg", opt(e.north_only_signed_deg)},
                    {"compass_north_only_error_deg", opt(e.compass_north_only_error_deg)},
@@ -972,6 +1134,7 @@ nlohmann::json json_of(const TraceResult& t, bool with_events) {
                        {"trace", t.trace},
                        {"placement", t.placement_label},
                        {"os", t.os},
+                       {"walker", t.walker},
                        {"has_truth", t.has_truth},
                        {"has_local_truth", t.has_local_truth},
                        {"has_steps", t.has_steps},
@@ -983,15 +1146,17 @@ nlohmann::json json_of(const TraceResult& t, bool with_events) {
                        {"majority_placement", std::string(to_string(t.majority_placement))}};
   if (t.step_match) jt["steps"] = json_of(*t.step_match);
   if (!t.heading_scored.empty()) {
-    std::vector<double> h, c, no;
+    std::vector<double> h, c, no, pc;
     for (const auto& e : t.heading_scored) {
       h.push_back(e.error_deg);
       if (e.compass_error_deg) c.push_back(*e.compass_error_deg);
       if (e.north_only_error_deg) no.push_back(*e.north_only_error_deg);
+      if (e.phone_compass_error_deg) pc.push_back(*e.phone_compass_error_deg);
     }
     jt["heading"] = {{"north_source", t.north_source},
                      {"heading", json_of(heading_stats(h))},
                      {"compass", json_of(heading_stats(c))},
+                     {"phone_compass", json_of(heading_stats(pc))},
                      {"north_only", json_of(heading_stats(no))}};
   }
   if (with_events) {
@@ -1002,20 +1167,38 @@ nlohmann::json json_of(const TraceResult& t, bool with_events) {
 }
 
 nlohmann::json json_of(const HeadingGroup& g) {
+  nlohmann::json j = {{"dataset", g.dataset},
+                      {"placement", g.placement_label},
+                      {"disturbance", g.disturbance},
+                      {"north_source", g.north_source},
+                      {"traces", g.traces},
+                      {"heading", json_of(g.heading)},
+                      {"compass", json_of(g.compass)},
+                      {"north_only", json_of(g.north_only)},
+                      {"compass_north_only", json_of(g.compass_north_only)},
+                      {"complementary", json_of(g.baseline)},
+                      {"phone_compass", json_of(g.phone_compass)},
+                      {"complementary_north_only", json_of(g.baseline_north_only)},
+                      {"local", json_of(g.local)},
+                      {"fix_share", jnum(g.fix_share)},
+                      {"sigma_coverage", jnum(g.sigma_coverage)}};
+  if (!g.walker.empty()) j["walker"] = g.walker;
+  return j;
+}
+
+nlohmann::json json_of(const RemountGroup& g) {
   return {{"dataset", g.dataset},
           {"placement", g.placement_label},
-          {"disturbance", g.disturbance},
-          {"north_source", g.north_source},
+          {"placement_from", g.mode},
           {"traces", g.traces},
-          {"heading", json_of(g.heading)},
-          {"compass", json_of(g.compass)},
-          {"north_only", json_of(g.north_only)},
-          {"compass_north_only", json_of(g.compass_north_only)},
-          {"complementary", json_of(g.baseline)},
-          {"complementary_north_only", json_of(g.baseline_north_only)},
-          {"local", json_of(g.local)},
-          {"fix_share", jnum(g.fix_share)},
-          {"sigma_coverage", jnum(g.sigma_coverage)}};
+          {"mounts", g.mounts},
+          {"recorded", json_of(g.recorded)},
+          {"remounted", json_of(g.remounted)},
+          {"mount_median_min_deg", jnum(g.median_min)},
+          {"mount_median_max_deg", jnum(g.median_max)},
+          {"placement_right_recorded", jnum(g.agree_recorded)},
+          {"placement_right_min", jnum(g.agree_min)},
+          {"placement_right_max", jnum(g.agree_max)}};
 }
 
 nlohmann::json json_of(const ConfusionMatrix& m) {
@@ -1052,8 +1235,13 @@ void write_json(std::ostream& out, const EvalReport& report, bool with_events) {
   for (const auto& t : report.traces) traces.push_back(json_of(t, with_events));
   j["traces"] = std::move(traces);
   nlohmann::json hg = nlohmann::json::array();
-  for (const auto& g : aggregate_heading(report.traces)) hg.push_back(json_of(g));
+  for (const auto& g : aggregate_heading(report.traces, report.by_walker)) hg.push_back(json_of(g));
   j["heading_groups"] = std::move(hg);
+  if (!report.remount.empty()) {
+    nlohmann::json rm = nlohmann::json::array();
+    for (const auto& g : report.remount) rm.push_back(json_of(g));
+    j["remount_groups"] = std::move(rm);
+  }
   j["confusion"] = json_of(report.confusion);
   j["failed"] = json_paths(report.failed, "error");
   j["skipped"] = json_paths(report.skipped, "reason");

@@ -1,6 +1,7 @@
 // walkcompass eval CORPUS... — accuracy of the local walking direction (and of step detection)
 // against the corpus's ground truth, per dataset and placement, with two baselines.
 #include <chrono>
+#include <cstdint>
 #include <exception>
 #include <filesystem>
 #include <fstream>
@@ -14,9 +15,9 @@
 #include "commands.hpp"
 #include "options.hpp"
 #include "parallel.hpp"
-#include "parallel.hpp"
 #include "walkcompass/estimator.hpp"
 #include "walkcompass/eval/evaluate.hpp"
+#include "walkcompass/eval/remount.hpp"
 #include "walkcompass/global/batch.hpp"
 #include "walkcompass/io/input_error.hpp"
 #include "walkcompass/io/recording.hpp"
@@ -37,6 +38,17 @@ struct EvalOptions {
   bool strict = false;
   std::vector<std::string> drop_sensors;  ///< "gyroscope", "magnetometer": ignored when read
   unsigned jobs = 0;
+  bool by_walker = false;          ///< also split the groups by walker (eval::walker_of)
+  std::size_t remount = 0;         ///< rotations of the phone's frame to score each walk under
+  std::uint64_t remount_seed = 1;  ///< their seed
+};
+
+/// The rotations of `eval --remount`: one list for palm traces, one for the others.
+struct Mounts {
+  std::vector<Quat> palm, any;
+  [[nodiscard]] const std::vector<Quat>& of(Placement p) const {
+    return eval::mount_kind_of(p) == eval::MountKind::palm ? palm : any;
+  }
 };
 
 /// One recording to evaluate: a walkcompass trace directory (native) or any other recording
@@ -92,15 +104,38 @@ Trace load_trace(const EvalInput& in, const EvalOptions& o, io::InputSummary& su
 struct TraceOutcome {
   enum class Kind { scored, no_truth, failed } kind = Kind::failed;
   eval::TraceResult result;
+  std::vector<eval::RemountRun> remount;  ///< with --remount
   io::InputSummary summary;
   std::string error;    // for report.failed / report.skipped
   std::string message;  // for stderr
 };
 
+// The recording scored under every mount, the placement from the classifier and from meta.json
+// (baselines off: they are frame-free and cost a second attitude filter).
+std::vector<eval::RemountRun> remount_runs(const Trace& trace, const EvalOptions& o,
+                                           const eval::EvalSettings& eval_settings,
+                                           const Mounts& mounts) {
+  std::vector<eval::RemountRun> runs;
+  eval::EvalSettings es = eval_settings;
+  es.baselines = false;
+  const std::vector<Quat>& qs = mounts.of(trace.meta.placement);
+  for (const char* mode : {"classifier", "meta"}) {
+    EstimatorOptions eo = o.est;
+    eo.placement = std::string(mode) == "meta" ? "meta" : "auto";
+    const EstimatorSettings settings = make_settings(eo, trace.meta);
+    for (std::size_t m = 0; m <= qs.size(); ++m) {
+      const Trace moved = m == 0 ? trace : eval::remount(trace, qs[m - 1]);
+      runs.push_back({mode, m, eval::evaluate_trace(moved, run_estimator(moved, settings), es)});
+      runs.back().result.heading_scored.clear();
+    }
+  }
+  return runs;
+}
+
 // Everything done for one recording (reads it, runs the estimator, scores it); no shared state,
 // so that recordings can be evaluated in parallel.
 TraceOutcome evaluate_one(const EvalInput& in, const EvalOptions& o,
-                          const eval::EvalSettings& eval_settings) {
+                          const eval::EvalSettings& eval_settings, const Mounts& mounts) {
   TraceOutcome r;
   try {
     const Trace trace = load_trace(in, o, r.summary);
@@ -124,6 +159,7 @@ TraceOutcome evaluate_one(const EvalInput& in, const EvalOptions& o,
       eval::merge_baseline(r.result,
                            eval::evaluate_trace(trace, run_estimator(trace, control), eval_settings));
     }
+    if (o.remount > 0 && r.result.has_local_truth) r.remount = remount_runs(trace, o, eval_settings, mounts);
     r.kind = TraceOutcome::Kind::scored;
   } catch (const InputError& e) {
     r.error = e.what();
@@ -170,7 +206,7 @@ void run_eval(const EvalOptions& o) {
   std::size_t filtered_out = 0;
   std::size_t no_truth = 0;
   io::InputSummary totals;
-  std::size_t with_rejections = 0, warnings = 0;
+  std::size_t with_rejections = 0, warnings = 0, truth_rejected = 0;
   std::vector<EvalInput> todo;
   for (const auto& in : inputs) {
     const std::string& dir = in.path;
@@ -187,10 +223,19 @@ void run_eval(const EvalOptions& o) {
     }
     todo.push_back(in);
   }
+  Mounts mounts;
+  if (o.remount > 0) {
+    // Two streams of one seed: the palm's mounts and everyone else's.
+    mounts.any = eval::draw_mounts(o.remount, o.remount_seed, eval::MountKind::any);
+    mounts.palm = eval::draw_mounts(o.remount, o.remount_seed ^ 0x9e3779b97f4a7c15ULL,
+                                    eval::MountKind::palm);
+  }
   std::vector<TraceOutcome> outcomes(todo.size());
   parallel_for(todo.size(), job_count(o.jobs, todo.size()), [&](std::size_t i) {
-    outcomes[i] = evaluate_one(todo[i], o, report.settings);
+    outcomes[i] = evaluate_one(todo[i], o, report.settings, mounts);
   });
+  std::vector<eval::RemountRun> remount_runs_all;
+  std::size_t nothing_scored = 0;
   for (std::size_t i = 0; i < todo.size(); ++i) {
     auto& r = outcomes[i];
     const std::string& dir = todo[i].path;
@@ -200,7 +245,16 @@ void run_eval(const EvalOptions& o) {
       print_input_summary("walkcompass eval: ", dir, r.summary);
     }
     warnings += r.summary.warnings.size();
+    if (const io::StreamSummary* ts = r.summary.find("truth")) truth_rejected += ts->rejected;
     if (r.kind == TraceOutcome::Kind::scored) {
+      if (!eval::anything_scored(r.result)) {
+        // Every truth row rejected or invalid, or no event where the truth is valid: said here,
+        // counted below, and the run fails when no recording had anything scored.
+        ++nothing_scored;
+        std::cerr << "walkcompass eval: warning: " << dir << ": nothing could be scored ("
+                  << eval::why_nothing_scored(r.result) << ")\n";
+      }
+      for (auto& run : r.remount) remount_runs_all.push_back(std::move(run));
       report.traces.push_back(std::move(r.result));
     } else if (r.kind == TraceOutcome::Kind::no_truth) {
       ++no_truth;
@@ -213,7 +267,10 @@ void run_eval(const EvalOptions& o) {
 
   eval::GroupOptions gopt;
   gopt.split_by_os = o.by_os;
+  gopt.by_walker = o.by_walker;
   report.groups = eval::aggregate(report.traces, report.settings, gopt);
+  report.by_walker = o.by_walker;
+  if (o.remount > 0) report.remount = eval::aggregate_remount(remount_runs_all, report.settings);
   report.confusion = eval::confusion_matrix(report.traces);
 
   std::ostream& out = std::cout;
@@ -227,13 +284,17 @@ void run_eval(const EvalOptions& o) {
   eval::print_step_table(out, report.groups, report.settings);
   out << "\n## Global heading (north source: " << o.est.north
       << (o.est.smooth ? ", smoothed forward and backward (offline)" : "") << ")\n\n";
-  eval::print_heading_table(out, eval::aggregate_heading(report.traces));
+  eval::print_heading_table(out, eval::aggregate_heading(report.traces, o.by_walker));
   out << "\n## Placement\n\n";
   if (o.placement_from_meta) {
     out << "(placement forced from meta.json: the classifier did not run where meta.json names "
            "palm, pocket, swing or ear)\n\n";
   }
   eval::print_confusion(out, report.confusion);
+  if (o.remount > 0) {
+    out << "\n## Re-mounting (" << o.remount << " rotations, seed " << o.remount_seed << ")\n\n";
+    eval::print_remount_table(out, report.remount);
+  }
   if (o.per_trace) {
     out << "\n## Per trace\n\n";
     eval::print_trace_table(out, report.traces, report.settings);
@@ -268,14 +329,22 @@ void run_eval(const EvalOptions& o) {
             << " warning(s) (gaps, rate changes, clock jumps, saturation: walkcompass info or run "
                "lists them)\n";
   std::cerr << "walkcompass eval: " << inputs.size() << " recordings found; "
-            << report.traces.size() << " evaluated, " << report.failed.size() << " failed to read";
+            << report.traces.size() << " evaluated";
+  if (nothing_scored > 0) std::cerr << " (" << nothing_scored << " with nothing scored)";
+  std::cerr << ", " << report.failed.size() << " failed to read";
   if (no_truth > 0) std::cerr << ", " << no_truth << " skipped (no truth.csv or steps.csv)";
   if (filtered_out > 0) std::cerr << ", " << filtered_out << " not matching --filter";
+  if (truth_rejected > 0) std::cerr << "; " << truth_rejected << " truth row(s) rejected";
   std::cerr << "; " << std::fixed;
   std::cerr.precision(1);
   std::cerr << secs << " s\n";
   if (!o.json.empty()) std::cerr << "walkcompass eval: wrote " << o.json << '\n';
 
+  if (report.traces.size() == nothing_scored) {
+    std::cerr << "walkcompass eval: error: nothing could be scored (no recording with a truth row "
+                 "or reference step to score an estimate against)\n";
+    throw CLI::RuntimeError(1);
+  }
   if (!report.failed.empty() || bad_argument) throw CLI::RuntimeError(1);
 }
 
@@ -311,6 +380,18 @@ void register_eval(CLI::App& app) {
   sub->add_option("--filter", opts->filter, "only traces whose path contains SUBSTRING");
   sub->add_flag("--per-trace", opts->per_trace, "also print one row per trace (local direction and global heading)");
   sub->add_flag("--by-os", opts->by_os, "also split the groups by meta.json's os");
+  sub->add_flag("--by-walker", opts->by_walker,
+                "also split the groups by walker (inria-attitude: the trace name's first field;\n"
+                "nju-pdr: the member number after 'Walk-'; oxford-steps: the second field)");
+  sub->add_option("--remount", opts->remount,
+                  "also score every walk with the phone's frame turned by N fixed rotations\n"
+                  "(every sensor vector and the truth's local direction: physically exact; palm:\n"
+                  "quarter turns about the screen normal plus up to +-20 deg tilt, others: any\n"
+                  "rotation), with the classifier and with meta.json's placement; a table of the\n"
+                  "spread over the mounts per placement")
+      ->check(CLI::Range(0, 1000));
+  sub->add_option("--remount-seed", opts->remount_seed, "seed of the --remount rotations")
+      ->capture_default_str();
   sub->add_flag("--json-no-events", opts->no_events_in_json,
                 "leave the per-event error lists out of the JSON file");
   sub->add_option("--drop-sensor", opts->drop_sensors,

@@ -103,6 +103,11 @@ struct HeadingScored {
   double t = 0.0;
   double error_deg = 0.0;                       ///< heading_deg
   std::optional<double> compass_error_deg;      ///< compass_heading_deg
+  /// The naive phone compass: the azimuth of the device y axis projected on the horizontal,
+  /// from the tilt-compensated compass and the declination (compass_heading_deg turned from
+  /// the event's local direction to device y about gravity_dir): "the phone points where I
+  /// walk", what every compass app shows. Empty when y is (nearly) vertical.
+  std::optional<double> phone_compass_error_deg;
   /// "North only": the TRUE local direction (truth local_*) given the event's north: heading of
   /// truth local = clockwise angle from north_device to it about gravity_dir + declination (the
   /// declination the event used: heading_deg - angle(north_device, local)). Needs local truth.
@@ -138,6 +143,7 @@ struct TraceResult {
   std::string placement_label;  ///< meta.json's placement verbatim ("unknown" when empty)
   Placement meta_placement = Placement::unknown;
   std::string os;
+  std::string walker;            ///< walker_of(dataset, trace)
   bool has_local_truth = false;  ///< truth.csv has local_* on some row
   bool has_truth = false;
   bool has_steps = false;
@@ -155,6 +161,12 @@ struct TraceResult {
   std::string north_source;                 ///< the events' north_source (first non-empty)
   std::optional<bool> magnetic_disturbance; ///< meta.magnetic_disturbance
 };
+
+/// True when something of the trace was scored: a local direction, a heading, a valid truth
+/// row for coverage, or a reference step. False e.g. when every truth row was rejected.
+[[nodiscard]] bool anything_scored(const TraceResult& r);
+/// Why nothing of the trace was scored, in words (for anything_scored() == false).
+[[nodiscard]] std::string why_nothing_scored(const TraceResult& r);
 
 /// Scores one trace. `events` are the estimator's output for `trace` (in time order).
 [[nodiscard]] TraceResult evaluate_trace(const Trace& trace, const std::vector<StepEvent>& events,
@@ -177,6 +189,7 @@ struct PcaBaseline {
 /// How traces are grouped.
 struct GroupOptions {
   bool split_by_os = false;  ///< also split by meta os (android / ios)
+  bool by_walker = false;    ///< also split by walker (TraceResult::walker)
 };
 
 /// Pooled results of a group of traces.
@@ -184,6 +197,7 @@ struct GroupResult {
   std::string dataset;
   std::string placement_label;
   std::string os;  ///< empty unless split by os
+  std::string walker;  ///< empty unless split by walker
   std::size_t traces = 0;
   std::size_t traces_with_local_truth = 0;
   std::vector<std::string> method_order;      ///< methods present, in display order
@@ -196,7 +210,7 @@ struct GroupResult {
   double local_sigma_coverage = 0.0;  ///< sigma_coverage of the pooled events (NaN: none)
 };
 
-/// Groups per (dataset, placement label[, os]), sorted by dataset then placement label.
+/// Groups per (dataset, placement label[, os][, walker]), sorted by dataset then placement label.
 [[nodiscard]] std::vector<GroupResult> aggregate(const std::vector<TraceResult>& traces,
                                                  const EvalSettings& settings = {},
                                                  const GroupOptions& options = {});
@@ -215,10 +229,12 @@ struct HeadingGroup {
   std::string dataset;
   std::string placement_label;
   std::string disturbance;
+  std::string walker;  ///< empty unless split by walker
   std::string north_source;
   std::size_t traces = 0;   ///< traces with at least one scored heading
   HeadingStats heading, compass, north_only, compass_north_only;
   HeadingStats baseline, baseline_north_only;  ///< the complementary baseline (merge_baseline)
+  HeadingStats phone_compass;  ///< the naive phone compass (HeadingScored::phone_compass_error_deg)
   HeadingStats local;  ///< the local direction's error at the same events (local_error_deg)
   double fix_share = 0.0;       ///< share of scored events with a magnetic fix (NaN: none)
   double sigma_coverage = 0.0;  ///< share of scored events with error <= sigma (NaN: none)
@@ -227,8 +243,9 @@ struct HeadingGroup {
 /// complementary baseline) into `r`'s HeadingScored entries at the same event times.
 void merge_baseline(TraceResult& r, const TraceResult& baseline);
 
-/// Groups traces that have scored headings, sorted by dataset, placement, disturbance.
-[[nodiscard]] std::vector<HeadingGroup> aggregate_heading(const std::vector<TraceResult>& traces);
+/// Groups traces that have scored headings, sorted by dataset, placement, disturbance[, walker].
+[[nodiscard]] std::vector<HeadingGroup> aggregate_heading(const std::vector<TraceResult>& traces,
+                                                          bool by_walker = false);
 
 // ---- output --------------------------------------------------------------------------------
 
@@ -246,6 +263,44 @@ void print_heading_table(std::ostream& out, const std::vector<HeadingGroup>& gro
 /// Markdown tables of the confusion matrix (per trace, per event).
 void print_confusion(std::ostream& out, const ConfusionMatrix& m);
 
+// ---- generalisation: walkers, re-mounting ---------------------------------------------------
+
+/// The walker of a trace, from the corpus's naming (data/real/README.md): inria-attitude, the
+/// trace name up to its first '_'; nju-pdr, "member NN" from the number after "Walk-";
+/// oxford-steps, the trace name's second '_'-separated field; otherwise empty (one walker).
+[[nodiscard]] std::string walker_of(const std::string& dataset, const std::string& trace);
+
+/// One scoring of a trace for `eval --remount`: how the placement was decided ("classifier"
+/// or "meta") and the mount (0 = as recorded, 1..N the drawn rotations, remount.hpp).
+struct RemountRun {
+  std::string mode;
+  std::size_t mount = 0;
+  TraceResult result;
+};
+
+/// Local direction error of a (dataset, placement label, mode) group over the mounts. The
+/// per-mount numbers pool the events of every trace of the group under that mount.
+struct RemountGroup {
+  std::string dataset;
+  std::string placement_label;
+  std::string mode;
+  std::size_t traces = 0;
+  std::size_t mounts = 0;       ///< rotations drawn (the recorded mount not counted)
+  ErrorStats recorded;          ///< mount 0
+  ErrorStats remounted;         ///< pooled over mounts 1..N
+  double median_min = 0.0;      ///< degrees, least per-mount median over mounts 1..N (NaN: none)
+  double median_max = 0.0;      ///< degrees, greatest
+  /// Share of the step events the estimator placed as meta.json says (NaN when meta.json's
+  /// placement is not one the classifier knows): as recorded, and least / greatest per mount.
+  double agree_recorded = 0.0, agree_min = 0.0, agree_max = 0.0;
+};
+
+/// Groups the runs by (dataset, placement label, mode), sorted so.
+[[nodiscard]] std::vector<RemountGroup> aggregate_remount(const std::vector<RemountRun>& runs,
+                                                          const EvalSettings& settings = {});
+/// Markdown table of the groups (degrees; shares in %).
+void print_remount_table(std::ostream& out, const std::vector<RemountGroup>& groups);
+
 /// A whole evaluation run, for JSON output.
 struct EvalReport {
   EvalSettings settings;
@@ -256,6 +311,8 @@ struct EvalReport {
   std::vector<std::pair<std::string, std::string>> skipped;  ///< (path, reason)
   std::string method;      ///< LDE method used ("paper" or "hwa")
   bool placement_forced = false;  ///< placement taken from meta.json (confusion is then moot)
+  bool by_walker = false;         ///< groups split by walker (heading groups too)
+  std::vector<RemountGroup> remount;  ///< with eval --remount
 };
 
 /// Writes the report as one JSON object: settings, groups (with per-method stats, coverage,
