@@ -18,9 +18,10 @@ R="$WORK/raw/$(basename "$RAW")"
 if [ -n "$META" ]; then
   if [ -d "$R" ]; then cp "$META" "$R/meta.json"; else cp "$META" "$R.meta.json"; fi
 fi
-"$WC" eval "$R" --per-trace > "$WORK/raw.md"
+# eval exits 1 when nothing could be scored (the small fixture): the tables still compare.
+"$WC" eval "$R" --per-trace > "$WORK/raw.md" || test $? -eq 1
 "$WC" convert "$R" -o "$WORK/native/raw/$(basename "$RAW" .txt)"
-"$WC" eval "$WORK/native/raw/$(basename "$RAW" .txt)" --per-trace > "$WORK/native.md"
+"$WC" eval "$WORK/native/raw/$(basename "$RAW" .txt)" --per-trace > "$WORK/native.md" || test $? -eq 1
 if cmp -s "$WORK/raw.md" "$WORK/native.md"; then
   steps=$(grep -c '^| ' "$WORK/raw.md" || true)
   echo "same table: raw and native ($steps table rows)"

@@ -360,8 +360,9 @@ void register_eval(CLI::App& app) {
       "all valid rows and straight walking only) beside two baselines (PCA of the levelled "
       "horizontal acceleration with the sign from the truth; device y axis for the palm), "
       "the global walking heading (degrees: with the estimated local direction and with the "
-      "true one, 'north only'; beside the raw compass and the gyro + compass complementary "
-      "baseline, which a second run of the estimator supplies at the same events), step "
+      "true one, 'north only'; beside the raw compass, the gyro + compass complementary "
+      "baseline, which a second run of the estimator supplies at the same events, and the naive "
+      "phone compass: device y with the tilt-compensated compass), step "
       "detection against steps.csv (precision, recall, F1, timing) and the placement "
       "classifier's confusion matrix against meta.json.");
   sub->add_option("CORPUS", opts->corpus,
