@@ -109,6 +109,14 @@ std::string fmt(double v, int decimals) {
 std::string pct(double share_value) { return fmt(100.0 * share_value, 1); }
 std::string num(std::size_t v) { return std::to_string(v); }
 
+// A group's placement column: the label, then its os and walker when split by them.
+std::string group_label(const std::string& placement, const std::string& os, const std::string& walker) {
+  std::string s = placement;
+  if (!os.empty()) s += " (" + os + ")";
+  if (!walker.empty()) s += " [" + walker + "]";
+  return s;
+}
+
 std::vector<std::string> stats_cells(const ErrorStats& s) {
   return {num(s.n),          fmt(s.median, 1),          fmt(s.p75, 1),
           fmt(s.p90, 1),     pct(s.flip_share),         "",  // coverage filled by the caller
@@ -235,21 +243,23 @@ void merge_baseline(TraceResult& r, const TraceResult& baseline) {
   }
 }
 
-std::vector<HeadingGroup> aggregate_heading(const std::vector<TraceResult>& traces) {
+std::vector<HeadingGroup> aggregate_heading(const std::vector<TraceResult>& traces, bool by_walker) {
   struct Pool {
     HeadingGroup g;
-    std::vector<double> h, c, no, cno, b, bno, loc;
+    std::vector<double> h, c, no, cno, b, bno, loc, pc;
     std::size_t fix = 0, in_sigma = 0, with_sigma = 0;
   };
-  std::map<std::tuple<std::string, std::string, std::string>, Pool> pools;
+  std::map<std::tuple<std::string, std::string, std::string, std::string>, Pool> pools;
   for (const auto& t : traces) {
     if (t.heading_scored.empty()) continue;
     const std::string dist =
         !t.magnetic_disturbance ? std::string("-") : (*t.magnetic_disturbance ? "dist" : "nodist");
-    Pool& p = pools[{t.dataset, t.placement_label, dist}];
+    const std::string walker = by_walker ? t.walker : std::string();
+    Pool& p = pools[{t.dataset, t.placement_label, dist, walker}];
     p.g.dataset = t.dataset;
     p.g.placement_label = t.placement_label;
     p.g.disturbance = dist;
+    p.g.walker = walker;
     add_source(p.g.north_source, t.north_source);
     ++p.g.traces;
     for (const auto& s : t.heading_scored) {
@@ -260,6 +270,7 @@ std::vector<HeadingGroup> aggregate_heading(const std::vector<TraceResult>& trac
       if (s.baseline_error_deg) p.b.push_back(*s.baseline_error_deg);
       if (s.baseline_north_only_error_deg) p.bno.push_back(*s.baseline_north_only_error_deg);
       if (s.local_error_deg) p.loc.push_back(*s.local_error_deg);
+      if (s.phone_compass_error_deg) p.pc.push_back(*s.phone_compass_error_deg);
       p.fix += s.magnetic_fix ? 1 : 0;
       if (s.sigma_deg) {
         ++p.with_sigma;
@@ -277,6 +288,7 @@ std::vector<HeadingGroup> aggregate_heading(const std::vector<TraceResult>& trac
     p.g.baseline = heading_stats(p.b);
     p.g.baseline_north_only = heading_stats(p.bno);
     p.g.local = heading_stats(p.loc);
+    p.g.phone_compass = heading_stats(p.pc);
     p.g.fix_share = share(p.fix, p.h.size());
     p.g.sigma_coverage = share(p.in_sigma, p.with_sigma);
     out.push_back(std::move(p.g));
@@ -441,8 +453,10 @@ PcaBaseline pca_baseline(const Trace& trace, const std::vector<double>& times,
 
 // ---- one trace ---------------------------------------------------------------------------------
 
-TraceResult evaluate_trace(const Trace& trace, const std::vector<StepEvent>& events,
-                           const EvalSettings& settings) {
+namespace {
+
+// What the trace is (names, placement, truth kinds) and how the events classified it.
+TraceResult describe_trace(const Trace& trace, const std::vector<StepEvent>& events) {
   TraceResult r;
   r.path = trace.path;
   const std::filesystem::path p(trace.path);
@@ -453,6 +467,7 @@ TraceResult evaluate_trace(const Trace& trace, const std::vector<StepEvent>& eve
                                                          : trace.meta.placement_label;
   r.meta_placement = trace.meta.placement;
   r.os = trace.meta.os;
+  r.walker = walker_of(r.dataset, r.trace);
   r.has_truth = trace.has_truth;
   r.has_steps = trace.has_steps;
   r.events = events.size();
@@ -471,126 +486,177 @@ TraceResult evaluate_trace(const Trace& trace, const std::vector<StepEvent>& eve
     if (r.placement_counts[i] > r.placement_counts[best]) best = i;
   }
   r.majority_placement = kPlacements[best];
+  return r;
+}
 
-  // Local direction error at each event with an estimate and valid truth there.
+// The events whose local direction was scored, with the truth's local direction at each.
+struct LocalTruth {
   std::vector<std::optional<Vec3>> truth_local;
-  std::vector<const StepEvent*> scored_events;
-  if (r.has_local_truth) {
-    for (const auto& e : events) {
-      if (!e.local) continue;
-      const auto ta = truth_at(trace.truth, e.t, settings.truth_max_gap);
-      if (!ta || !ta->valid || !ta->local) continue;
-      const double err = horizontal_angle_deg(*e.local, *ta->local, e.gravity_dir);
-      if (std::isnan(err)) continue;
-      ScoredEvent s;
-      s.t = e.t;
-      s.step = e.step;
-      s.leg = e.leg;
-      s.placement = e.placement;
-      s.flags = e.flags;
-      s.straight = is_straight(trace.truth, e.t, settings.straight_half_window,
-                               settings.straight_max_change_deg);
-      s.error_deg = err;
-      s.sigma_deg = e.local_sigma_deg;
-      r.scored.push_back(s);
-      truth_local.push_back(ta->local);
-      scored_events.push_back(&e);
+  std::vector<const StepEvent*> events;
+};
+
+// Local direction error at each event with an estimate and valid truth there (into r.scored).
+LocalTruth score_local(const Trace& trace, const std::vector<StepEvent>& events,
+                       const EvalSettings& settings, TraceResult& r) {
+  LocalTruth lt;
+  if (!r.has_local_truth) return lt;
+  for (const auto& e : events) {
+    if (!e.local) continue;
+    const auto ta = truth_at(trace.truth, e.t, settings.truth_max_gap);
+    if (!ta || !ta->valid || !ta->local) continue;
+    const double err = horizontal_angle_deg(*e.local, *ta->local, e.gravity_dir);
+    if (std::isnan(err)) continue;
+    ScoredEvent s;
+    s.t = e.t;
+    s.step = e.step;
+    s.leg = e.leg;
+    s.placement = e.placement;
+    s.flags = e.flags;
+    s.straight = is_straight(trace.truth, e.t, settings.straight_half_window,
+                             settings.straight_max_change_deg);
+    s.error_deg = err;
+    s.sigma_deg = e.local_sigma_deg;
+    r.scored.push_back(s);
+    lt.truth_local.push_back(ta->local);
+    lt.events.push_back(&e);
+  }
+  return lt;
+}
+
+// The baselines at the scored events: PCA with the truth's sign, and device y on palm traces.
+void score_local_baselines(const Trace& trace, const LocalTruth& lt, const EvalSettings& settings,
+                           bool palm, TraceResult& r) {
+  std::vector<double> times;
+  std::vector<double> windows;
+  for (const StepEvent* e : lt.events) {
+    times.push_back(e->t);
+    const double stride = e->step_period > 0.0 ? 2.0 * e->step_period : settings.default_stride;
+    windows.push_back(std::clamp(stride, settings.min_stride, settings.max_stride));
+  }
+  const PcaBaseline pca = pca_baseline(trace, times, windows, lt.truth_local, settings.attitude);
+  for (std::size_t i = 0; i < r.scored.size(); ++i) {
+    const Vec3 up = pca.up[i] ? *pca.up[i] : lt.events[i]->gravity_dir;
+    if (pca.direction[i]) {
+      const double err = horizontal_angle_deg(*pca.direction[i], *lt.truth_local[i], up);
+      if (!std::isnan(err)) r.scored[i].pca_error_deg = err;
+    }
+    if (palm) {
+      const double err = horizontal_angle_deg(Vec3::UnitY(), *lt.truth_local[i], up);
+      if (!std::isnan(err)) r.scored[i].device_y_error_deg = err;
     }
   }
+}
 
-  const bool palm = r.placement_label == "palm";
-  if (settings.baselines && !r.scored.empty()) {
-    std::vector<double> times;
-    std::vector<double> windows;
-    for (const StepEvent* e : scored_events) {
-      times.push_back(e->t);
-      const double stride = e->step_period > 0.0 ? 2.0 * e->step_period : settings.default_stride;
-      windows.push_back(std::clamp(stride, settings.min_stride, settings.max_stride));
+// ErrorStats per method over the trace's scored events (into r.methods).
+void local_method_stats(const EvalSettings& settings, bool palm, TraceResult& r) {
+  std::vector<double> e_wc, e_pca, e_dy;
+  std::vector<char> s_wc, s_pca, s_dy;
+  for (const auto& s : r.scored) {
+    e_wc.push_back(s.error_deg);
+    s_wc.push_back(s.straight ? 1 : 0);
+    if (s.pca_error_deg) {
+      e_pca.push_back(*s.pca_error_deg);
+      s_pca.push_back(s.straight ? 1 : 0);
     }
-    const PcaBaseline pca = pca_baseline(trace, times, windows, truth_local, settings.attitude);
-    for (std::size_t i = 0; i < r.scored.size(); ++i) {
-      const Vec3 up = pca.up[i] ? *pca.up[i] : scored_events[i]->gravity_dir;
-      if (pca.direction[i]) {
-        const double err = horizontal_angle_deg(*pca.direction[i], *truth_local[i], up);
-        if (!std::isnan(err)) r.scored[i].pca_error_deg = err;
-      }
-      if (palm) {
-        const double err = horizontal_angle_deg(Vec3::UnitY(), *truth_local[i], up);
-        if (!std::isnan(err)) r.scored[i].device_y_error_deg = err;
-      }
+    if (s.device_y_error_deg) {
+      e_dy.push_back(*s.device_y_error_deg);
+      s_dy.push_back(s.straight ? 1 : 0);
     }
   }
-
-  if (r.has_local_truth) {
-    std::vector<double> e_wc, e_pca, e_dy;
-    std::vector<char> s_wc, s_pca, s_dy;
-    for (const auto& s : r.scored) {
-      e_wc.push_back(s.error_deg);
-      s_wc.push_back(s.straight ? 1 : 0);
-      if (s.pca_error_deg) {
-        e_pca.push_back(*s.pca_error_deg);
-        s_pca.push_back(s.straight ? 1 : 0);
-      }
-      if (s.device_y_error_deg) {
-        e_dy.push_back(*s.device_y_error_deg);
-        s_dy.push_back(s.straight ? 1 : 0);
-      }
-    }
-    r.methods[kMethodWalkCompass] = error_stats(e_wc, s_wc, settings.flip_threshold_deg);
-    if (settings.baselines) {
-      r.methods[kMethodPca] = error_stats(e_pca, s_pca, settings.flip_threshold_deg);
-      if (palm) r.methods[kMethodDeviceY] = error_stats(e_dy, s_dy, settings.flip_threshold_deg);
-    }
+  r.methods[kMethodWalkCompass] = error_stats(e_wc, s_wc, settings.flip_threshold_deg);
+  if (settings.baselines) {
+    r.methods[kMethodPca] = error_stats(e_pca, s_pca, settings.flip_threshold_deg);
+    if (palm) r.methods[kMethodDeviceY] = error_stats(e_dy, s_dy, settings.flip_threshold_deg);
   }
+}
 
-  if (trace.has_truth) r.coverage = compute_coverage(trace.truth, events, settings);
-
-  // Global heading.
-  r.magnetic_disturbance = trace.meta.magnetic_disturbance;
-  if (trace.has_truth) {
-    for (const auto& e : events) {
-      if (!e.heading_deg) continue;
-      // Every source the trace's events used, sorted, joined by '+' (the palm's
-      // steps may take another north than the rest: GlobalDirectionSettings::palm_complementary).
-      if (!e.north_source.empty()) add_source(r.north_source, e.north_source);
-      const auto ta = truth_at(trace.truth, e.t, settings.truth_max_gap);
-      if (!ta || !ta->valid) continue;
-      HeadingScored h;
-      h.t = e.t;
-      h.error_deg = std::abs(wrap_deg(*e.heading_deg - ta->walk_heading_deg));
-      if (e.compass_heading_deg) {
-        h.compass_error_deg = std::abs(wrap_deg(*e.compass_heading_deg - ta->walk_heading_deg));
+// Global heading error at each event with a heading and valid truth (into r.heading_scored).
+void score_heading(const Trace& trace, const std::vector<StepEvent>& events,
+                   const EvalSettings& settings, TraceResult& r) {
+  for (const auto& e : events) {
+    if (!e.heading_deg) continue;
+    // Every source the trace's events used, sorted, joined by '+' (the palm's
+    // steps may take another north than the rest: GlobalDirectionSettings::palm_complementary).
+    if (!e.north_source.empty()) add_source(r.north_source, e.north_source);
+    const auto ta = truth_at(trace.truth, e.t, settings.truth_max_gap);
+    if (!ta || !ta->valid) continue;
+    HeadingScored h;
+    h.t = e.t;
+    h.error_deg = std::abs(wrap_deg(*e.heading_deg - ta->walk_heading_deg));
+    if (e.compass_heading_deg) {
+      h.compass_error_deg = std::abs(wrap_deg(*e.compass_heading_deg - ta->walk_heading_deg));
+    }
+    if (ta->local && e.local) h.local_error_deg = horizontal_angle_deg(*e.local, *ta->local, e.gravity_dir);
+    if (e.compass_heading_deg && e.local) {
+      // heading(y) = heading(local) + the clockwise angle from local to y.
+      const double to_y = clockwise_deg(*e.local, Vec3::UnitY(), e.gravity_dir);
+      if (!std::isnan(to_y)) {
+        h.phone_compass_error_deg =
+            std::abs(wrap_deg(*e.compass_heading_deg + to_y - ta->walk_heading_deg));
       }
-      if (ta->local && e.local) h.local_error_deg = horizontal_angle_deg(*e.local, *ta->local, e.gravity_dir);
-      if (ta->local && e.north_device && e.local) {
-        const double decl =
-            *e.heading_deg - clockwise_deg(*e.north_device, *e.local, e.gravity_dir);
-        const double truth_heading = clockwise_deg(*e.north_device, *ta->local, e.gravity_dir) + decl;
-        if (!std::isnan(truth_heading)) {
-          h.north_only_signed_deg = wrap_deg(truth_heading - ta->walk_heading_deg);
-          h.north_only_error_deg = std::abs(*h.north_only_signed_deg);
-          if (e.compass_heading_deg) {
-            h.compass_north_only_error_deg = std::abs(
-                wrap_deg(truth_heading + *e.compass_heading_deg - *e.heading_deg - ta->walk_heading_deg));
-          }
+    }
+    if (ta->local && e.north_device && e.local) {
+      const double decl =
+          *e.heading_deg - clockwise_deg(*e.north_device, *e.local, e.gravity_dir);
+      const double truth_heading = clockwise_deg(*e.north_device, *ta->local, e.gravity_dir) + decl;
+      if (!std::isnan(truth_heading)) {
+        h.north_only_signed_deg = wrap_deg(truth_heading - ta->walk_heading_deg);
+        h.north_only_error_deg = std::abs(*h.north_only_signed_deg);
+        if (e.compass_heading_deg) {
+          h.compass_north_only_error_deg = std::abs(
+              wrap_deg(truth_heading + *e.compass_heading_deg - *e.heading_deg - ta->walk_heading_deg));
         }
       }
-      h.sigma_deg = e.heading_sigma_deg;
-      h.magnetic_fix = e.magnetic_fix_age_s && *e.magnetic_fix_age_s <= settings.heading_fix_max_age;
-      r.heading_scored.push_back(h);
     }
+    h.sigma_deg = e.heading_sigma_deg;
+    h.magnetic_fix = e.magnetic_fix_age_s && *e.magnetic_fix_age_s <= settings.heading_fix_max_age;
+    r.heading_scored.push_back(h);
   }
+}
 
-  if (trace.has_steps) {
-    std::vector<double> detected;
-    detected.reserve(events.size());
-    for (const auto& e : events) detected.push_back(e.t);
-    std::sort(detected.begin(), detected.end());
-    std::vector<double> truth_steps = trace.steps;
-    std::sort(truth_steps.begin(), truth_steps.end());
-    r.step_match = match_steps(detected, truth_steps, settings.step_tolerance);
-  }
+// Detected steps (every event) matched to steps.csv.
+StepMatch score_steps(const Trace& trace, const std::vector<StepEvent>& events,
+                      const EvalSettings& settings) {
+  std::vector<double> detected;
+  detected.reserve(events.size());
+  for (const auto& e : events) detected.push_back(e.t);
+  std::sort(detected.begin(), detected.end());
+  std::vector<double> truth_steps = trace.steps;
+  std::sort(truth_steps.begin(), truth_steps.end());
+  return match_steps(detected, truth_steps, settings.step_tolerance);
+}
+
+}  // namespace
+
+TraceResult evaluate_trace(const Trace& trace, const std::vector<StepEvent>& events,
+                           const EvalSettings& settings) {
+  TraceResult r = describe_trace(trace, events);
+  const LocalTruth lt = score_local(trace, events, settings, r);
+  const bool palm = r.placement_label == "palm";
+  if (settings.baselines && !r.scored.empty()) score_local_baselines(trace, lt, settings, palm, r);
+  if (r.has_local_truth) local_method_stats(settings, palm, r);
+  if (trace.has_truth) r.coverage = compute_coverage(trace.truth, events, settings);
+  r.magnetic_disturbance = trace.meta.magnetic_disturbance;
+  if (trace.has_truth) score_heading(trace, events, settings, r);
+  if (trace.has_steps) r.step_match = score_steps(trace, events, settings);
   return r;
+}
+
+bool anything_scored(const TraceResult& r) {
+  const bool steps = r.step_match && r.step_match->true_positives + r.step_match->false_negatives > 0;
+  return !r.scored.empty() || !r.heading_scored.empty() || r.coverage.valid_rows > 0 || steps;
+}
+
+std::string why_nothing_scored(const TraceResult& r) {
+  std::ostringstream s;
+  if (r.has_truth) {
+    s << "no valid truth row to score against";
+  } else {
+    s << "no truth.csv";
+  }
+  if (r.has_steps) s << ", no reference step in steps.csv";
+  s << "; " << r.events << " step event(s)";
+  return s.str();
 }
 
 double sigma_coverage(const std::vector<ScoredEvent>& scored) {
@@ -612,13 +678,15 @@ std::vector<GroupResult> aggregate(const std::vector<TraceResult>& traces,
     std::map<std::string, std::pair<std::vector<double>, std::vector<char>>> errors;
     std::size_t with_sigma = 0, in_sigma = 0;
   };
-  std::map<std::tuple<std::string, std::string, std::string>, Pool> pools;
+  std::map<std::tuple<std::string, std::string, std::string, std::string>, Pool> pools;
   for (const auto& t : traces) {
     const std::string os = options.split_by_os ? t.os : std::string();
-    Pool& p = pools[{t.dataset, t.placement_label, os}];
+    const std::string walker = options.by_walker ? t.walker : std::string();
+    Pool& p = pools[{t.dataset, t.placement_label, os, walker}];
     p.g.dataset = t.dataset;
     p.g.placement_label = t.placement_label;
     p.g.os = os;
+    p.g.walker = walker;
     ++p.g.traces;
     if (t.has_local_truth) ++p.g.traces_with_local_truth;
     p.g.coverage.valid_rows += t.coverage.valid_rows;
@@ -698,7 +766,7 @@ void print_local_table(std::ostream& out, const std::vector<GroupResult>& groups
   Table table(header, right);
   for (const auto& g : groups) {
     if (g.coverage.valid_rows == 0 && g.methods.empty()) continue;  // e.g. step-only groups
-    const std::string placement = g.os.empty() ? g.placement_label : g.placement_label + " (" + g.os + ")";
+    const std::string placement = group_label(g.placement_label, g.os, g.walker);
     std::vector<std::string> methods = g.method_order;
     if (methods.empty()) methods.emplace_back(kMethodWalkCompass);  // heading-only truth: coverage
     for (const auto& name : methods) {
@@ -779,7 +847,7 @@ void print_step_table(std::ostream& out, const std::vector<GroupResult>& groups,
     const StepMatch& m = *g.step_match;
     accumulate(all, m);
     all_traces += g.step_traces;
-    table.add({g.dataset, g.os.empty() ? g.placement_label : g.placement_label + " (" + g.os + ")",
+    table.add({g.dataset, group_label(g.placement_label, g.os, g.walker),
                num(g.step_traces), num(g.true_steps), num(g.detected_steps), num(m.true_positives),
                pct(m.precision()), pct(m.recall()), pct(m.f1()), fmt(1000.0 * median(m.offsets), 0),
                fmt(1000.0 * percentile(m.offsets, 25.0), 0) + ".." +
@@ -802,24 +870,30 @@ void print_heading_table(std::ostream& out, const std::vector<HeadingGroup>& gro
   out << "Global walking heading error, degrees: |heading - truth walk_heading_deg| wrapped to "
          "[0, 180] at step events with a heading and valid truth (median / p75 / p90). compass = "
          "the same walking direction with the raw compass as north; complementary = with the gyro "
-         "+ compass complementary baseline (tau 10 s) as north, at the same events. north only = "
+         "+ compass complementary baseline (tau 10 s) as north, at the same events; phone compass "
+         "= the naive answer of a compass app, the device y axis on the horizontal with the "
+         "tilt-compensated compass and the declination, at the same events. north only = "
          "the true local "
          "direction (truth local_*) with the event's north (traces with local truth); local = "
          "the local direction's own error at the same events (what the heading owes to it). fix % = "
          "share of those events with a magnetic update at most the fix age old; in 1σ % = share "
          "with error <= the stated 1-sigma.\n\n";
   Table table({"dataset", "placement", "disturbance", "north", "traces", "n", "heading, deg",
-               "compass, deg", "complementary, deg", "north only, deg", "compass north only, deg",
-               "complementary north only, deg", "local, deg", "fix %", "in 1σ %"},
-              {false, false, false, false, true, true, true, true, true, true, true, true, true, true, true});
+               "compass, deg", "complementary, deg", "phone compass, deg", "north only, deg",
+               "compass north only, deg", "complementary north only, deg", "local, deg", "fix %",
+               "in 1σ %"},
+              {false, false, false, false, true, true, true, true, true, true, true, true, true, true,
+               true, true});
   auto triple = [](const HeadingStats& s) {
     return s.n == 0 ? std::string("-")
                     : fmt(s.median, 1) + " / " + fmt(s.p75, 1) + " / " + fmt(s.p90, 1);
   };
   for (const auto& g : groups) {
-    table.add({g.dataset, g.placement_label, g.disturbance, g.north_source.empty() ? "-" : g.north_source,
+    table.add({g.dataset, group_label(g.placement_label, "", g.walker), g.disturbance,
+               g.north_source.empty() ? "-" : g.north_source,
                num(g.traces), num(g.heading.n), triple(g.heading), triple(g.compass),
-               triple(g.baseline), triple(g.north_only), triple(g.compass_north_only),
+               triple(g.baseline), triple(g.phone_compass), triple(g.north_only),
+               triple(g.compass_north_only),
                triple(g.baseline_north_only), triple(g.local), pct(g.fix_share),
                pct(g.sigma_coverage)});
   }
@@ -861,151 +935,316 @@ void print_confusion(std::ostream& out, const ConfusionMatrix& m) {
   table_of(m.per_event).print(out);
 }
 
+// ---- generalisation: walkers, re-mounting ---------------------------------------------------
+
+std::string walker_of(const std::string& dataset, const std::string& trace) {
+  const auto field = [&trace](std::size_t k) {  // the k-th '_'-separated field
+    std::size_t a = 0;
+    for (std::size_t i = 0; i < k; ++i) {
+      a = trace.find('_', a);
+      if (a == std::string::npos) return std::string();
+      ++a;
+    }
+    return trace.substr(a, trace.find('_', a) - a);
+  };
+  if (dataset == "inria-attitude") return field(0);
+  if (dataset == "oxford-steps") return field(1);
+  if (dataset == "nju-pdr") {
+    const std::size_t p = trace.find("Walk-");
+    if (p == std::string::npos) return {};
+    const std::size_t a = p + 5;
+    const std::size_t b = trace.find('-', a);
+    return "member " + trace.substr(a, b == std::string::npos ? std::string::npos : b - a);
+  }
+  return {};
+}
+
+std::vector<RemountGroup> aggregate_remount(const std::vector<RemountRun>& runs,
+                                            const EvalSettings& settings) {
+  struct Pool {
+    RemountGroup g;
+    std::set<std::string> traces;
+    // per mount: errors, straight flags, events, events agreeing with meta.json
+    std::map<std::size_t, std::pair<std::vector<double>, std::vector<char>>> errors;
+    std::map<std::size_t, std::pair<std::size_t, std::size_t>> agree;
+    bool known = false;  // meta.json's placement is one the classifier knows
+  };
+  std::map<std::tuple<std::string, std::string, std::string>, Pool> pools;
+  for (const auto& run : runs) {
+    const TraceResult& t = run.result;
+    Pool& p = pools[{t.dataset, t.placement_label, run.mode}];
+    p.g.dataset = t.dataset;
+    p.g.placement_label = t.placement_label;
+    p.g.mode = run.mode;
+    p.traces.insert(t.path);
+    p.g.mounts = std::max(p.g.mounts, run.mount);
+    auto& e = p.errors[run.mount];
+    for (const auto& s : t.scored) {
+      e.first.push_back(s.error_deg);
+      e.second.push_back(s.straight ? 1 : 0);
+    }
+    auto& a = p.agree[run.mount];
+    a.first += t.events;
+    if (t.meta_placement != Placement::unknown) {
+      p.known = true;
+      a.second += t.placement_counts[placement_index(t.meta_placement)];
+    }
+  }
+  std::vector<RemountGroup> out;
+  for (auto& [key, p] : pools) {
+    (void)key;
+    p.g.traces = p.traces.size();
+    std::vector<double> all;
+    std::vector<char> all_s;
+    p.g.median_min = p.g.median_max = kNaN;
+    p.g.agree_recorded = p.g.agree_min = p.g.agree_max = kNaN;
+    for (const auto& [mount, ev] : p.errors) {
+      const ErrorStats st = error_stats(ev.first, ev.second, settings.flip_threshold_deg);
+      const auto& a = p.agree[mount];
+      const double agree = p.known ? share(a.second, a.first) : kNaN;
+      if (mount == 0) {
+        p.g.recorded = st;
+        p.g.agree_recorded = agree;
+        continue;
+      }
+      all.insert(all.end(), ev.first.begin(), ev.first.end());
+      all_s.insert(all_s.end(), ev.second.begin(), ev.second.end());
+      const auto lower = [](double& m, double v) { if (!std::isnan(v) && (std::isnan(m) || v < m)) m = v; };
+      const auto upper = [](double& m, double v) { if (!std::isnan(v) && (std::isnan(m) || v > m)) m = v; };
+      lower(p.g.median_min, st.median);
+      upper(p.g.median_max, st.median);
+      lower(p.g.agree_min, agree);
+      upper(p.g.agree_max, agree);
+    }
+    p.g.remounted = error_stats(all, all_s, settings.flip_threshold_deg);
+    out.push_back(std::move(p.g));
+  }
+  return out;
+}
+
+void print_remount_table(std::ostream& out, const std::vector<RemountGroup>& groups) {
+  out << "Local walking direction error under re-mounting, degrees: every walk scored again with "
+         "the phone's frame turned by each of the drawn rotations (every sensor vector and the "
+         "truth's local direction; palm: quarter turns about the screen normal plus tilt, others: "
+         "any rotation). recorded = as recorded; remounted = pooled over the mounts; per-mount "
+         "median min..max = the spread; placement right % = share of step events the estimator "
+         "placed as meta.json says (recorded; min..max over mounts).\n\n";
+  Table table({"dataset", "placement", "placement from", "traces", "mounts", "recorded median",
+               "remounted median / p75 / p90", "remounted >90° %", "per-mount median min..max",
+               "placement right %, recorded", "placement right % min..max"},
+              {false, false, false, true, true, true, true, true, true, true, true});
+  for (const auto& g : groups) {
+    if (g.recorded.n == 0 && g.remounted.n == 0) continue;
+    table.add({g.dataset, g.placement_label, g.mode, num(g.traces), num(g.mounts),
+               fmt(g.recorded.median, 1),
+               fmt(g.remounted.median, 1) + " / " + fmt(g.remounted.p75, 1) + " / " +
+                   fmt(g.remounted.p90, 1),
+               pct(g.remounted.flip_share), fmt(g.median_min, 1) + ".." + fmt(g.median_max, 1),
+               pct(g.agree_recorded), pct(g.agree_min) + ".." + pct(g.agree_max)});
+  }
+  if (table.empty()) {
+    out << "(no trace with local truth)\n";
+    return;
+  }
+  table.print(out);
+}
+
 // ---- JSON ------------------------------------------------------------------------------------
 
+namespace {
+
+nlohmann::json json_settings(const EvalSettings& s) {
+  return {{"flip_threshold_deg", s.flip_threshold_deg},
+          {"straight_half_window_s", s.straight_half_window},
+          {"straight_max_change_deg", s.straight_max_change_deg},
+          {"truth_max_gap_s", s.truth_max_gap},
+          {"coverage_max_age_s", s.coverage_max_age},
+          {"coverage_warmup_steps", s.coverage_warmup_steps},
+          {"walk_gap_s", s.walk_gap},
+          {"step_tolerance_s", s.step_tolerance},
+          {"default_stride_s", s.default_stride},
+          {"baselines", s.baselines}};
+}
+
+nlohmann::json json_of(const GroupResult& g) {
+  nlohmann::json jg = {{"dataset", g.dataset},
+                       {"placement", g.placement_label},
+                       {"traces", g.traces},
+                       {"traces_with_local_truth", g.traces_with_local_truth},
+                       {"methods", json_methods(g.methods, g.method_order)},
+                       {"coverage", json_of(g.coverage)},
+                       {"local_sigma_coverage", jnum(g.local_sigma_coverage)}};
+  if (!g.os.empty()) jg["os"] = g.os;
+  if (!g.walker.empty()) jg["walker"] = g.walker;
+  if (g.step_match) {
+    jg["steps"] = json_of(*g.step_match);
+    jg["steps"]["traces"] = g.step_traces;
+    jg["steps"]["true_steps"] = g.true_steps;
+    jg["steps"]["detected_steps"] = g.detected_steps;
+  }
+  return jg;
+}
+
+nlohmann::json json_scored_events(const TraceResult& t) {
+  nlohmann::json ev = nlohmann::json::array();
+  for (const auto& e : t.scored) {
+    nlohmann::json je = {{"t", e.t},
+                         {"step", e.step},
+                         {"leg", std::string(to_string(e.leg))},
+                         {"placement", std::string(to_string(e.placement))},
+                         {"flags", e.flags},
+                         {"straight", e.straight},
+                         {"error_deg", jnum(e.error_deg)}};
+    je["pca_error_deg"] = e.pca_error_deg ? jnum(*e.pca_error_deg) : nlohmann::json(nullptr);
+    je["local_sigma_deg"] = e.sigma_deg ? jnum(*e.sigma_deg) : nlohmann::json(nullptr);
+    if (t.placement_label == "palm") {
+      je["device_y_error_deg"] =
+          e.device_y_error_deg ? jnum(*e.device_y_error_deg) : nlohmann::json(nullptr);
+    }
+    ev.push_back(std::move(je));
+  }
+  return ev;
+}
+
+nlohmann::json json_heading_events(const TraceResult& t) {
+  nlohmann::json hev = nlohmann::json::array();
+  const auto opt = [](const std::optional<double>& v) {
+    return v ? jnum(*v) : nlohmann::json(nullptr);
+  };
+  for (const auto& e : t.heading_scored) {
+    hev.push_back({{"t", e.t},
+                   {"error_deg", jnum(e.error_deg)},
+                   {"sigma_deg", opt(e.sigma_deg)},
+                   {"compass_error_deg", opt(e.compass_error_deg)},
+                   {"complementary_error_deg", opt(e.baseline_error_deg)},
+                   {"phone_compass_error_deg", opt(e.phone_compass_error_deg)},
+                   {"north_only_error_deg", opt(e.north_only_error_deg)},
+                   {"north_only_signed_deg", opt(e.north_only_signed_deg)},
+                   {"compass_north_only_error_deg", opt(e.compass_north_only_error_deg)},
+                   {"complementary_north_only_error_deg", opt(e.baseline_north_only_error_deg)},
+                   {"local_error_deg", opt(e.local_error_deg)},
+                   {"magnetic_fix", e.magnetic_fix}});
+  }
+  return hev;
+}
+
+nlohmann::json json_of(const TraceResult& t, bool with_events) {
+  nlohmann::json jt = {{"path", t.path},
+                       {"dataset", t.dataset},
+                       {"trace", t.trace},
+                       {"placement", t.placement_label},
+                       {"os", t.os},
+                       {"walker", t.walker},
+                       {"has_truth", t.has_truth},
+                       {"has_local_truth", t.has_local_truth},
+                       {"has_steps", t.has_steps},
+                       {"events", t.events},
+                       {"events_with_local", t.events_with_local},
+                       {"methods", json_methods(t.methods, ordered_methods(t.methods))},
+                       {"coverage", json_of(t.coverage)},
+                       {"placement_counts", json_of_counts(t.placement_counts)},
+                       {"majority_placement", std::string(to_string(t.majority_placement))}};
+  if (t.step_match) jt["steps"] = json_of(*t.step_match);
+  if (!t.heading_scored.empty()) {
+    std::vector<double> h, c, no, pc;
+    for (const auto& e : t.heading_scored) {
+      h.push_back(e.error_deg);
+      if (e.compass_error_deg) c.push_back(*e.compass_error_deg);
+      if (e.north_only_error_deg) no.push_back(*e.north_only_error_deg);
+      if (e.phone_compass_error_deg) pc.push_back(*e.phone_compass_error_deg);
+    }
+    jt["heading"] = {{"north_source", t.north_source},
+                     {"heading", json_of(heading_stats(h))},
+                     {"compass", json_of(heading_stats(c))},
+                     {"phone_compass", json_of(heading_stats(pc))},
+                     {"north_only", json_of(heading_stats(no))}};
+  }
+  if (with_events) {
+    jt["scored_events"] = json_scored_events(t);
+    jt["heading_events"] = json_heading_events(t);
+  }
+  return jt;
+}
+
+nlohmann::json json_of(const HeadingGroup& g) {
+  nlohmann::json j = {{"dataset", g.dataset},
+                      {"placement", g.placement_label},
+                      {"disturbance", g.disturbance},
+                      {"north_source", g.north_source},
+                      {"traces", g.traces},
+                      {"heading", json_of(g.heading)},
+                      {"compass", json_of(g.compass)},
+                      {"north_only", json_of(g.north_only)},
+                      {"compass_north_only", json_of(g.compass_north_only)},
+                      {"complementary", json_of(g.baseline)},
+                      {"phone_compass", json_of(g.phone_compass)},
+                      {"complementary_north_only", json_of(g.baseline_north_only)},
+                      {"local", json_of(g.local)},
+                      {"fix_share", jnum(g.fix_share)},
+                      {"sigma_coverage", jnum(g.sigma_coverage)}};
+  if (!g.walker.empty()) j["walker"] = g.walker;
+  return j;
+}
+
+nlohmann::json json_of(const RemountGroup& g) {
+  return {{"dataset", g.dataset},
+          {"placement", g.placement_label},
+          {"placement_from", g.mode},
+          {"traces", g.traces},
+          {"mounts", g.mounts},
+          {"recorded", json_of(g.recorded)},
+          {"remounted", json_of(g.remounted)},
+          {"mount_median_min_deg", jnum(g.median_min)},
+          {"mount_median_max_deg", jnum(g.median_max)},
+          {"placement_right_recorded", jnum(g.agree_recorded)},
+          {"placement_right_min", jnum(g.agree_min)},
+          {"placement_right_max", jnum(g.agree_max)}};
+}
+
+nlohmann::json json_of(const ConfusionMatrix& m) {
+  nlohmann::json cm = {{"columns", nlohmann::json::array()}, {"rows", nlohmann::json::array()}};
+  for (Placement p : kPlacements) cm["columns"].push_back(std::string(to_string(p)));
+  for (std::size_t r = 0; r < m.labels.size(); ++r) {
+    cm["rows"].push_back({{"meta_placement", m.labels[r]},
+                          {"traces", json_of_counts(m.per_trace[r])},
+                          {"events", json_of_counts(m.per_event[r])}});
+  }
+  return cm;
+}
+
+// (path, text) pairs as [{"path": ..., key: ...}].
+nlohmann::json json_paths(const std::vector<std::pair<std::string, std::string>>& list,
+                          const char* key) {
+  nlohmann::json a = nlohmann::json::array();
+  for (const auto& [path, why] : list) a.push_back({{"path", path}, {key, why}});
+  return a;
+}
+
+}  // namespace
+
 void write_json(std::ostream& out, const EvalReport& report, bool with_events) {
-  const EvalSettings& s = report.settings;
   nlohmann::json j;
   j["units"] = "errors in degrees, shares in [0, 1], times and offsets in seconds";
   j["method"] = report.method;
   j["placement_forced_from_meta"] = report.placement_forced;
-  j["settings"] = {{"flip_threshold_deg", s.flip_threshold_deg},
-                   {"straight_half_window_s", s.straight_half_window},
-                   {"straight_max_change_deg", s.straight_max_change_deg},
-                   {"truth_max_gap_s", s.truth_max_gap},
-                   {"coverage_max_age_s", s.coverage_max_age},
-                   {"coverage_warmup_steps", s.coverage_warmup_steps},
-                   {"walk_gap_s", s.walk_gap},
-                   {"step_tolerance_s", s.step_tolerance},
-                   {"default_stride_s", s.default_stride},
-                   {"baselines", s.baselines}};
-
+  j["settings"] = json_settings(report.settings);
   nlohmann::json groups = nlohmann::json::array();
-  for (const auto& g : report.groups) {
-    nlohmann::json jg = {{"dataset", g.dataset},
-                         {"placement", g.placement_label},
-                         {"traces", g.traces},
-                         {"traces_with_local_truth", g.traces_with_local_truth},
-                         {"methods", json_methods(g.methods, g.method_order)},
-                         {"coverage", json_of(g.coverage)},
-                         {"local_sigma_coverage", jnum(g.local_sigma_coverage)}};
-    if (!g.os.empty()) jg["os"] = g.os;
-    if (g.step_match) {
-      jg["steps"] = json_of(*g.step_match);
-      jg["steps"]["traces"] = g.step_traces;
-      jg["steps"]["true_steps"] = g.true_steps;
-      jg["steps"]["detected_steps"] = g.detected_steps;
-    }
-    groups.push_back(std::move(jg));
-  }
+  for (const auto& g : report.groups) groups.push_back(json_of(g));
   j["groups"] = std::move(groups);
-
   nlohmann::json traces = nlohmann::json::array();
-  for (const auto& t : report.traces) {
-    nlohmann::json jt = {{"path", t.path},
-                         {"dataset", t.dataset},
-                         {"trace", t.trace},
-                         {"placement", t.placement_label},
-                         {"os", t.os},
-                         {"has_truth", t.has_truth},
-                         {"has_local_truth", t.has_local_truth},
-                         {"has_steps", t.has_steps},
-                         {"events", t.events},
-                         {"events_with_local", t.events_with_local},
-                         {"methods", json_methods(t.methods, ordered_methods(t.methods))},
-                         {"coverage", json_of(t.coverage)},
-                         {"placement_counts", json_of_counts(t.placement_counts)},
-                         {"majority_placement", std::string(to_string(t.majority_placement))}};
-    if (t.step_match) jt["steps"] = json_of(*t.step_match);
-    if (!t.heading_scored.empty()) {
-      std::vector<double> h, c, no;
-      for (const auto& e : t.heading_scored) {
-        h.push_back(e.error_deg);
-        if (e.compass_error_deg) c.push_back(*e.compass_error_deg);
-        if (e.north_only_error_deg) no.push_back(*e.north_only_error_deg);
-      }
-      jt["heading"] = {{"north_source", t.north_source},
-                       {"heading", json_of(heading_stats(h))},
-                       {"compass", json_of(heading_stats(c))},
-                       {"north_only", json_of(heading_stats(no))}};
-    }
-    if (with_events) {
-      nlohmann::json ev = nlohmann::json::array();
-      for (const auto& e : t.scored) {
-        nlohmann::json je = {{"t", e.t},
-                             {"step", e.step},
-                             {"leg", std::string(to_string(e.leg))},
-                             {"placement", std::string(to_string(e.placement))},
-                             {"flags", e.flags},
-                             {"straight", e.straight},
-                             {"error_deg", jnum(e.error_deg)}};
-        je["pca_error_deg"] = e.pca_error_deg ? jnum(*e.pca_error_deg) : nlohmann::json(nullptr);
-        je["local_sigma_deg"] = e.sigma_deg ? jnum(*e.sigma_deg) : nlohmann::json(nullptr);
-        if (t.placement_label == "palm") {
-          je["device_y_error_deg"] =
-              e.device_y_error_deg ? jnum(*e.device_y_error_deg) : nlohmann::json(nullptr);
-        }
-        ev.push_back(std::move(je));
-      }
-      jt["scored_events"] = std::move(ev);
-      nlohmann::json hev = nlohmann::json::array();
-      const auto opt = [](const std::optional<double>& v) {
-        return v ? jnum(*v) : nlohmann::json(nullptr);
-      };
-      for (const auto& e : t.heading_scored) {
-        hev.push_back({{"t", e.t},
-                       {"error_deg", jnum(e.error_deg)},
-                       {"sigma_deg", opt(e.sigma_deg)},
-                       {"compass_error_deg", opt(e.compass_error_deg)},
-                       {"complementary_error_deg", opt(e.baseline_error_deg)},
-                       {"north_only_error_deg", opt(e.north_only_error_deg)},
-                       {"north_only_signed_deg", opt(e.north_only_signed_deg)},
-                       {"compass_north_only_error_deg", opt(e.compass_north_only_error_deg)},
-                       {"complementary_north_only_error_deg", opt(e.baseline_north_only_error_deg)},
-                       {"local_error_deg", opt(e.local_error_deg)},
-                       {"magnetic_fix", e.magnetic_fix}});
-      }
-      jt["heading_events"] = std::move(hev);
-    }
-    traces.push_back(std::move(jt));
-  }
+  for (const auto& t : report.traces) traces.push_back(json_of(t, with_events));
   j["traces"] = std::move(traces);
-
   nlohmann::json hg = nlohmann::json::array();
-  for (const auto& g : aggregate_heading(report.traces)) {
-    hg.push_back({{"dataset", g.dataset},
-                  {"placement", g.placement_label},
-                  {"disturbance", g.disturbance},
-                  {"north_source", g.north_source},
-                  {"traces", g.traces},
-                  {"heading", json_of(g.heading)},
-                  {"compass", json_of(g.compass)},
-                  {"north_only", json_of(g.north_only)},
-                  {"compass_north_only", json_of(g.compass_north_only)},
-                  {"complementary", json_of(g.baseline)},
-                  {"complementary_north_only", json_of(g.baseline_north_only)},
-                  {"local", json_of(g.local)},
-                  {"fix_share", jnum(g.fix_share)},
-                  {"sigma_coverage", jnum(g.sigma_coverage)}});
-  }
+  for (const auto& g : aggregate_heading(report.traces, report.by_walker)) hg.push_back(json_of(g));
   j["heading_groups"] = std::move(hg);
-
-  nlohmann::json cm = {{"columns", nlohmann::json::array()}, {"rows", nlohmann::json::array()}};
-  for (Placement p : kPlacements) cm["columns"].push_back(std::string(to_string(p)));
-  for (std::size_t r = 0; r < report.confusion.labels.size(); ++r) {
-    cm["rows"].push_back({{"meta_placement", report.confusion.labels[r]},
-                          {"traces", json_of_counts(report.confusion.per_trace[r])},
-                          {"events", json_of_counts(report.confusion.per_event[r])}});
+  if (!report.remount.empty()) {
+    nlohmann::json rm = nlohmann::json::array();
+    for (const auto& g : report.remount) rm.push_back(json_of(g));
+    j["remount_groups"] = std::move(rm);
   }
-  j["confusion"] = std::move(cm);
-
-  nlohmann::json failed = nlohmann::json::array();
-  for (const auto& [path, why] : report.failed) failed.push_back({{"path", path}, {"error", why}});
-  j["failed"] = std::move(failed);
-  nlohmann::json skipped = nlohmann::json::array();
-  for (const auto& [path, why] : report.skipped) skipped.push_back({{"path", path}, {"reason", why}});
-  j["skipped"] = std::move(skipped);
-
+  j["confusion"] = json_of(report.confusion);
+  j["failed"] = json_paths(report.failed, "error");
+  j["skipped"] = json_paths(report.skipped, "reason");
   out << j.dump(2) << '\n';
 }
 
