@@ -28,3 +28,6 @@ endif()
 if(WALKCOMPASS_BUILD_TOOL)
   include(${CMAKE_CURRENT_SOURCE_DIR}/cli_tests.cmake OPTIONAL)
 endif()
+
+# `walkcompass report` in headless Chromium, the JSON of info and batch (label "report").
+add_subdirectory(report)

@@ -11,6 +11,7 @@
 #include <iostream>
 #include <memory>
 #include <mutex>
+#include <nlohmann/json.hpp>
 #include <set>
 #include <sstream>
 #include <string>
@@ -36,6 +37,7 @@ struct BatchOptions {
   bool quiet = false;
   bool strict = false;
   std::string columns;  // --columns: CSV files of that layout
+  std::string json;     // --json: the summary as JSON to this file ("-" = stdout, no table)
   EstimatorOptions est;
 };
 
@@ -207,6 +209,39 @@ void print_summary(std::ostream& out, const std::vector<Job>& jobs, double wall,
       << (threads == 1 ? " job\n" : " jobs\n");
 }
 
+// The summary table as JSON: one object per recording (its row), then the totals line.
+void write_summary_json(std::ostream& out, const std::vector<Job>& jobs, double wall,
+                        unsigned threads) {
+  using Json = nlohmann::ordered_json;
+  Json rows = Json::array();
+  std::size_t ok = 0, steps = 0;
+  double recorded = 0.0;
+  for (const auto& j : jobs) {
+    Json r;
+    r["trace"] = j.label;
+    r["path"] = j.path;
+    r["status"] = j.ok ? "ok" : "failed";
+    r["output"] = j.ok ? Json(j.output) : Json(nullptr);
+    r["error"] = j.ok ? Json(nullptr) : Json(j.error);
+    r["steps"] = j.ok ? Json(j.summary.steps) : Json(nullptr);
+    r["duration_s"] = j.ok ? Json(j.summary.duration_s) : Json(nullptr);
+    r["time_s"] = j.ok ? Json(j.seconds) : Json(nullptr);
+    r["rejected"] = j.ok ? Json(j.rejected_rows) : Json(nullptr);
+    rows.push_back(std::move(r));
+    if (j.ok) {
+      ++ok;
+      steps += j.summary.steps;
+      recorded += j.summary.duration_s;
+    }
+  }
+  Json top;
+  top["recordings"] = std::move(rows);
+  top["total"] = {{"recordings", jobs.size()}, {"ok", ok}, {"failed", jobs.size() - ok},
+                  {"steps", steps},           {"duration_s", recorded},
+                  {"wall_s", wall},           {"jobs", threads}};
+  out << top.dump(2) << '\n';
+}
+
 void run_batch(const BatchOptions& o) {
   const auto start = std::chrono::steady_clock::now();
   std::vector<Job> jobs;
@@ -233,8 +268,18 @@ void run_batch(const BatchOptions& o) {
 
   const double wall =
       std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
-  print_summary(std::cout, jobs, wall, threads);
+  if (o.json != "-") print_summary(std::cout, jobs, wall, threads);
   std::cout.flush();
+  if (o.json == "-") {
+    write_summary_json(std::cout, jobs, wall, threads);
+    std::cout.flush();
+  } else if (!o.json.empty()) {
+    std::ofstream f(o.json);
+    if (!f) throw InputError(o.json, 0, "cannot open for writing");
+    write_summary_json(f, jobs, wall, threads);
+    f.close();
+    if (!f) throw InputError(o.json, 0, "write failed");
+  }
   for (const auto& j : jobs)
     if (!j.ok) throw CLI::RuntimeError(1);
 }
@@ -259,6 +304,11 @@ void register_batch(CLI::App& app) {
   cmd->add_option("-j,--jobs", o->jobs, "recordings processed at once (0 = one per hardware thread)")
       ->capture_default_str();
   cmd->add_flag("-q,--quiet", o->quiet, "no progress output (the summary table is still printed)");
+  cmd->add_option("--json", o->json,
+                  "also write the summary as JSON to this file ('-' = stdout instead of the\n"
+                  "table): {recordings: [{trace, path, status (ok | failed), output, error,\n"
+                  "steps, duration_s, time_s, rejected}], total: {recordings, ok, failed, steps,\n"
+                  "duration_s, wall_s, jobs}}; values a failed recording lacks are null");
   add_estimator_options(*cmd, o->est);
   add_strict_option(*cmd, o->strict);
   add_columns_option(*cmd, o->columns);

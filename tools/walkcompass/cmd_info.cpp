@@ -5,6 +5,7 @@
 #include <iomanip>
 #include <iostream>
 #include <memory>
+#include <nlohmann/json.hpp>
 #include <sstream>
 #include <string>
 #include <vector>
@@ -271,6 +272,88 @@ std::vector<std::string> suspicious(const Trace& tr) {
   return out;
 }
 
+/// The JSON of one sensor: the numbers print_sensor writes (intervals in ms, norms in `unit`).
+nlohmann::ordered_json sensor_json(const std::vector<SensorSample>& v, const char* unit) {
+  nlohmann::ordered_json j;
+  j["present"] = !v.empty();
+  j["samples"] = v.size();
+  if (v.empty()) return j;
+  const Stats s = interval_stats(v);
+  std::vector<double> norms;
+  norms.reserve(v.size());
+  for (const auto& x : v) norms.push_back(x.v.norm());
+  j["t_start_s"] = s.t0;
+  j["t_end_s"] = s.t1;
+  j["rate_hz"] = s.median_dt > 0 ? nlohmann::ordered_json(1.0 / s.median_dt) : nlohmann::ordered_json(nullptr);
+  j["median_interval_ms"] = s.median_dt * 1e3;
+  j["jitter_std_ms"] = s.std_dt * 1e3;
+  j["interval_p5_ms"] = s.p5_dt * 1e3;
+  j["interval_p95_ms"] = s.p95_dt * 1e3;
+  j["gap_threshold_s"] = kGapS;
+  j["gaps"] = s.gaps;
+  j["largest_gap_s"] = s.largest_gap;
+  j["equal_timestamps"] = s.equal_times;
+  j["norm_unit"] = unit;
+  j["norm_median"] = quantile(norms, 0.5);
+  j["norm_p5"] = quantile(norms, 0.05);
+  j["norm_p95"] = quantile(norms, 0.95);
+  return j;
+}
+
+/// `walkcompass info --json`: what the text output says, as one JSON object.
+void write_json(std::ostream& out, const std::string& path, const io::ReadOptions& opt,
+                const io::ReadReport& report, const Trace& tr) {
+  using Json = nlohmann::ordered_json;
+  auto text_or_null = [](const std::string& v) { return v.empty() ? Json(nullptr) : Json(v); };
+  Json j;
+  j["path"] = path;
+  j["format"] = std::string(io::to_string(report.format));
+  j["format_from"] = opt.columns ? "columns" : opt.format ? "requested" : "detected";
+  j["columns"] = opt.columns ? Json(opt.columns->text) : Json(nullptr);
+  j["device"] = text_or_null(tr.meta.device);
+  j["os"] = text_or_null(tr.meta.os);
+  j["date_year"] = tr.meta.date_year ? Json(*tr.meta.date_year) : Json(nullptr);
+  j["location"] = tr.meta.location ? Json{{"lat_deg", tr.meta.location->lat_deg},
+                                          {"lon_deg", tr.meta.location->lon_deg}}
+                                   : Json(nullptr);
+  double t0 = tr.accelerometer.front().t, t1 = tr.accelerometer.back().t;
+  for (const auto* v : {&tr.gyroscope, &tr.magnetometer}) {
+    if (v->empty()) continue;
+    t0 = std::min(t0, v->front().t);
+    t1 = std::max(t1, v->back().t);
+  }
+  j["duration_s"] = t1 - t0;
+  j["t_start_s"] = t0;
+  j["t_end_s"] = t1;
+  j["clock"] = report.clock;
+  j["sensors"] = {{"accelerometer", sensor_json(tr.accelerometer, "m/s^2")},
+                  {"gyroscope", sensor_json(tr.gyroscope, "rad/s")},
+                  {"magnetometer", sensor_json(tr.magnetometer, "uT")}};
+  j["units"] = report.units;
+  j["converted"] = report.notes;
+  j["not_used"] = report.ignored;
+  Json truth;
+  truth["present"] = tr.has_truth;
+  if (tr.has_truth) {
+    const auto valid = static_cast<std::size_t>(
+        std::count_if(tr.truth.begin(), tr.truth.end(), [](const TruthRow& r) { return r.valid; }));
+    truth["rows"] = tr.truth.size();
+    truth["valid_rows"] = valid;
+    truth["valid_percent"] = tr.truth.empty() ? 0.0
+                                              : 100.0 * static_cast<double>(valid) /
+                                                    static_cast<double>(tr.truth.size());
+    truth["kind"] = text_or_null(tr.meta.truth_kind);
+    truth["local"] = std::any_of(tr.truth.begin(), tr.truth.end(),
+                                 [](const TruthRow& r) { return r.local.has_value(); });
+  }
+  j["truth"] = truth;
+  j["steps"] = {{"present", tr.has_steps}, {"count", tr.has_steps ? tr.steps.size() : 0}};
+  j["files"] = report.files;
+  j["suspicious"] = suspicious(tr);
+  out << j.dump(2) << '\n';
+  out.flush();
+}
+
 }  // namespace
 
 void register_info(CLI::App& app) {
@@ -286,6 +369,7 @@ void register_info(CLI::App& app) {
     std::string format = "auto";
     bool strict = false;
     std::string columns;
+    bool json = false;
   };
   auto args = std::make_shared<Args>();
   cmd->add_option("PATH", args->path,
@@ -298,6 +382,16 @@ void register_info(CLI::App& app) {
       ->capture_default_str();
   add_strict_option(*cmd, args->strict);
   add_columns_option(*cmd, args->columns);
+  cmd->add_flag("--json", args->json,
+                "the same content as one JSON object on stdout (keys: path, format, format_from,\n"
+                "columns, device, os, date_year, location {lat_deg, lon_deg}, duration_s,\n"
+                "t_start_s, t_end_s, clock, sensors {accelerometer, gyroscope, magnetometer:\n"
+                "present, samples, t_start_s, t_end_s, rate_hz, median_interval_ms,\n"
+                "jitter_std_ms, interval_p5_ms, interval_p95_ms, gap_threshold_s, gaps,\n"
+                "largest_gap_s, equal_timestamps, norm_unit, norm_median, norm_p5, norm_p95},\n"
+                "units, converted, not_used, truth {present, rows, valid_rows, valid_percent,\n"
+                "kind, local}, steps {present, count}, files, suspicious); unknown values are\n"
+                "null. The input summary stays on stderr. docs/report.md");
   cmd->callback([args] {
     io::ReadOptions opt;
     opt.columns = column_map(args->columns);
@@ -312,6 +406,11 @@ void register_info(CLI::App& app) {
       opt.format = *f;
     }
     const Trace tr = io::read_recording(args->path, opt);
+    if (args->json) {
+      write_json(std::cout, args->path, opt, report, tr);
+      print_input_summary("walkcompass: ", args->path, summary);
+      return;
+    }
     std::ostream& o = std::cout;
     o << "path:        " << args->path << '\n';
     o << "format:      " << io::to_string(report.format)

@@ -13,5 +13,6 @@ void register_hwa(CLI::App& app);
 void register_geomag(CLI::App& app);
 void register_info(CLI::App& app);
 void register_convert(CLI::App& app);
+void register_report(CLI::App& app);
 
 }  // namespace walkcompass::cli

@@ -32,6 +32,7 @@ int main(int argc, char** argv) {
   walkcompass::cli::register_geomag(app);
   walkcompass::cli::register_info(app);
   walkcompass::cli::register_convert(app);
+  walkcompass::cli::register_report(app);
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {
