@@ -20,6 +20,7 @@
 #include "walkcompass/io/trace_io.hpp"
 #include "walkcompass/local/forward_template.hpp"
 #include "walkcompass/local/local_direction.hpp"
+#include "walkcompass/report/svg_plot.hpp"
 
 namespace walkcompass::cli {
 namespace {
@@ -88,57 +89,46 @@ double correlation(const ForwardTemplate& a, const ForwardTemplate& b) {
   return aa > 0 && bb > 0 ? ab / std::sqrt(aa * bb) : 0.0;
 }
 
+// Three panels (forward, lateral, vertical), each a plot of report/svg_plot (ticks, axis labels
+// with units, a legend, the title above the plot), stacked in one SVG file.
 void write_svg(const std::string& path, const std::string& placement,
                const std::map<Key, Profile>& profiles) {
   std::ofstream svg(path);
-  const int W = 720, H = 220, margin = 40;
+  constexpr double kW = 760.0, kH = 300.0;  // px, one panel
   const char* names[3] = {"forward", "lateral", "vertical"};
-  svg << "<svg xmlns='http://www.w3.org/2000/svg' width='" << W << "' height='" << 3 * H + 30
-      << "' font-family='sans-serif' font-size='11'>\n<rect width='100%' height='100%' fill='white'/>\n"
-      << "<text x='10' y='16' font-size='14'>HWA " << placement
-      << ": mean acceleration in the true walking frame around the heel strike (m/s^2 vs step "
-         "phase)</text>\n";
   const char* colours[] = {"#1f77b4", "#d62728", "#2ca02c", "#9467bd"};
+  svg << "<svg xmlns='http://www.w3.org/2000/svg' width='" << kW << "' height='" << 3 * kH
+      << "' viewBox='0 0 " << kW << ' ' << 3 * kH << "'>\n";
   for (int panel = 0; panel < 3; ++panel) {
-    const int y0 = 30 + panel * H;
-    double lo = 1e9, hi = -1e9;
-    for (const auto& [k, p] : profiles) {
-      if (k.placement != placement) continue;
-      for (int b = 0; b < kProfileBins; ++b) {
-        if (p.n[b] == 0) continue;
-        const double* arr = panel == 0 ? p.fwd : panel == 1 ? p.lat : p.ver;
-        lo = std::min(lo, arr[b] / p.n[b]);
-        hi = std::max(hi, arr[b] / p.n[b]);
-      }
-    }
-    if (!(hi > lo)) continue;
-    auto X = [&](double phase) { return margin + (phase + 1.0) / 2.0 * (W - 2 * margin); };
-    auto Y = [&](double v) { return y0 + H - 25 - (v - lo) / (hi - lo) * (H - 50); };
-    svg << "<text x='" << margin << "' y='" << y0 + 12 << "'>" << names[panel] << " ["
-        << std::setprecision(3) << lo << ", " << hi << "]</text>\n";
-    svg << "<line x1='" << X(0) << "' y1='" << y0 + 15 << "' x2='" << X(0) << "' y2='"
-        << y0 + H - 25 << "' stroke='#999' stroke-dasharray='3,3'/>\n";
-    if (lo < 0 && hi > 0)
-      svg << "<line x1='" << X(-1) << "' y1='" << Y(0) << "' x2='" << X(1) << "' y2='" << Y(0)
-          << "' stroke='#ccc'/>\n";
+    report::Plot plot;
+    plot.id = std::string("hwa-") + names[panel];
+    plot.title = "HWA " + placement + ": " + names[panel] +
+                 " acceleration around the heel strike (true walking frame)";
+    plot.x_label = "step phase (heel strikes: 0 this one, -1 the previous-but-one)";
+    plot.y_label = "mean acceleration (m/s^2)";
+    plot.width = kW;
+    plot.height = kH;
+    plot.x_min = -1.0;
+    plot.x_max = 1.0;
+    plot.x_ticks = {-1.0, -0.5, 0.0, 0.5, 1.0};
+    std::vector<report::Series> series;
     int ci = 0;
     for (const auto& [k, p] : profiles) {
       if (k.placement != placement) continue;
       const double* arr = panel == 0 ? p.fwd : panel == 1 ? p.lat : p.ver;
-      svg << "<polyline fill='none' stroke='" << colours[(ci / 2) % 4] << "' "
-          << (k.leg == "secondary" ? "stroke-dasharray='5,3' " : "") << "points='";
-      for (int b = 0; b < kProfileBins; ++b)
-        if (p.n[b] > 0)
-          svg << X(-1.0 + (b + 0.5) * 2.0 / kProfileBins) << ',' << Y(arr[b] / p.n[b]) << ' ';
-      svg << "'/>\n";
-      if (panel == 0)
-        svg << "<text x='" << W - 170 << "' y='" << y0 + 14 + 12 * ci << "' fill='"
-            << colours[(ci / 2) % 4] << "'>" << k.user << ' ' << k.leg << "</text>\n";
+      report::Series s;
+      s.label = k.user + ' ' + k.leg;
+      s.color = colours[(ci / 2) % 4];
+      s.dashed = k.leg == "secondary";
+      for (int b = 0; b < kProfileBins; ++b) {
+        s.x.push_back(-1.0 + (b + 0.5) * 2.0 / kProfileBins);
+        s.y.push_back(p.n[b] > 0 ? arr[b] / p.n[b] : NAN);
+      }
+      series.push_back(std::move(s));
       ++ci;
     }
-    svg << "<text x='" << X(-1) << "' y='" << y0 + H - 10 << "'>-1 (previous-but-one strike)</text>"
-        << "<text x='" << X(0) - 20 << "' y='" << y0 + H - 10 << "'>0 heel strike</text>"
-        << "<text x='" << X(1) - 20 << "' y='" << y0 + H - 10 << "'>+1</text>\n";
+    svg << "<g transform='translate(0," << panel * kH << ")'>\n"
+        << report::svg_plot(plot, series) << "</g>\n";
   }
   svg << "</svg>\n";
 }

@@ -40,6 +40,7 @@ using report::xml_escape;
 constexpr double kDeg = 3.14159265358979323846 / 180.0;
 constexpr std::size_t kMaxPlotPoints = 3000;  // per truth series: keeps a long walk's page small
 constexpr std::size_t kCdfPoints = 400;       // per CDF curve
+constexpr std::size_t kOpenTableRows = 40;    // a longer table of walks starts folded
 
 // Colours (matplotlib's "tab10"): distinguishable, and the same role keeps its colour.
 constexpr const char* kPalette[] = {"#1f77b4", "#ff7f0e", "#2ca02c", "#d62728", "#9467bd",
@@ -411,10 +412,11 @@ std::string corpus_section(const std::vector<WalkOutcome>& walks, const ReportOp
        "levelled horizontal acceleration over a stride, its sign from the truth) and \"device "
        "y\" (the phone points where one walks; palm); the heading per north source beside the "
        "raw compass and the gyro + compass complementary filter (tau 10 s) at the same heel "
-       "strikes. Scored as <code>walkcompass eval</code> scores them.</p>\n<div class=\"row\">\n";
+       "strikes. Scored as <code>walkcompass eval</code> scores them.</p>\n";
   std::size_t k = 0;
   for (const auto& [placement, p] : by_placement) {
     const std::string id = "cdf" + std::to_string(k++);
+    h << "<div class=\"row\">\n";  // one placement a row
     if (!p.local.empty()) {
       std::vector<Series> s;
       s.push_back(cdf("WalkCompass (" + o.est.method + ")", kEstimateColor, p.local, false));
@@ -445,8 +447,9 @@ std::string corpus_section(const std::vector<WalkOutcome>& walks, const ReportOp
                   "Walking heading error, placement " + placement +
                       "; errors beyond 90 deg are off the axis (the curves reach 1 there).");
     }
+    h << "</div>\n";
   }
-  h << "</div>\n</section>\n";
+  h << "</section>\n";
   return h.str();
 }
 
@@ -482,6 +485,7 @@ std::vector<WalkInput> collect(const std::vector<std::string>& paths) {
 
 constexpr const char* kStyle = R"(body{font-family:sans-serif;margin:16px 24px;color:#222;max-width:1400px}
 h1{font-size:22px}h2{font-size:18px;margin-top:28px;border-top:1px solid #ccc;padding-top:12px}
+summary{font-size:14px;cursor:pointer;margin-bottom:6px}
 table{border-collapse:collapse;font-size:13px}td,th{border:1px solid #ccc;padding:2px 8px;text-align:right}
 td:first-child,th:first-child{text-align:left}
 .row{display:flex;flex-wrap:wrap;gap:12px;align-items:flex-start}
@@ -501,7 +505,11 @@ void write_page(std::ostream& out, const std::vector<WalkInput>& inputs,
       << "; step length for the tracks: " << num(o.step_length_m, 2)
       << " m. Headings in degrees clockwise from true north (magnetic north where the recording "
          "gives no site and date). Errors in degrees.</p>\n";
-  // Summary table.
+  // The distributions first, then the table of walks (folded when long: no scripts needed).
+  out << corpus_section(walks, o);
+  out << "<h2 id=\"walks\">Walks</h2>\n<details" << (walks.size() <= kOpenTableRows ? " open" : "")
+      << "><summary>" << walks.size() << " recording(s): format, duration, placement, median "
+      << "errors</summary>\n";
   out << "<table class=\"walks\">\n<tr><th>recording</th><th>format</th><th>duration (s)</th>"
          "<th>placement</th><th>heel strikes</th><th>local error median (deg)</th>"
          "<th>heading error median (deg)</th><th>raw compass median (deg)</th></tr>\n";
@@ -535,9 +543,9 @@ void write_page(std::ostream& out, const std::vector<WalkInput>& inputs,
         << w.steps << "</td><td>" << num(local, 1) << "</td><td>" << num(heading, 1)
         << "</td><td>" << num(compass, 1) << "</td></tr>\n";
   }
-  out << "</table>\n";
-  if (failed > 0) out << "<p class=\"failed\">" << failed << " recording(s) failed (above).</p>\n";
-  out << corpus_section(walks, o);
+  out << "</table>\n</details>\n";
+  if (failed > 0)
+    out << "<p class=\"failed\">" << failed << " recording(s) failed (listed in the table).</p>\n";
   std::size_t shown = 0;
   for (const auto& w : walks)
     if (!w.section.empty()) {
