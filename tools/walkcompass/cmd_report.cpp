@@ -157,22 +157,27 @@ std::string local_figure(const std::string& id, const Trace& tr, const std::vect
   std::vector<Series> s;
   const bool truth_local =
       std::any_of(tr.truth.begin(), tr.truth.end(), [](const TruthRow& r) { return r.local.has_value(); });
+  // The truth wide and light underneath, the estimate of the same axis in its dark shade on top.
+  constexpr const char* kLight[] = {"#aec7e8", "#98df8a", "#c5b0d5"};
+  if (truth_local) {
+    for (int k = 0; k < 3; ++k) {
+      Series t{std::string("truth ") + axis[k], kLight[k], Series::Style::line, false, false, 3.5,
+               {}, {}};
+      for (const auto& r : thin(tr.truth, kMaxPlotPoints)) {
+        t.x.push_back(r.t);
+        t.y.push_back(r.valid && r.local ? (*r.local)[k] : NAN);
+      }
+      s.push_back(std::move(t));
+    }
+  }
   for (int k = 0; k < 3; ++k) {
     Series est{std::string("local_") + axis[k], kPalette[2 * k], Series::Style::line, false, false,
-               1.5, {}, {}};
+               1.3, {}, {}};
     for (const auto& e : ev) {
       est.x.push_back(e.t);
       est.y.push_back(e.local ? (*e.local)[k] : NAN);
     }
     s.push_back(std::move(est));
-    if (!truth_local) continue;
-    Series t{std::string("truth ") + axis[k], kPalette[2 * k], Series::Style::line, true, false, 1.2,
-             {}, {}};
-    for (const auto& r : thin(tr.truth, kMaxPlotPoints)) {
-      t.x.push_back(r.t);
-      t.y.push_back(r.valid && r.local ? (*r.local)[k] : NAN);
-    }
-    s.push_back(std::move(t));
   }
   return report::svg_plot(p, s);
 }
@@ -263,8 +268,8 @@ std::string walk_section(std::size_t index, const WalkInput& in, const WalkOutco
                   "heading at the same heel strikes (its rows in turns too).");
   h << "</div>\n";
   h << figure("local", local_figure(id + "-local", tr, ev),
-              "local_x, local_y, local_z of each heel strike (solid), truth local_* on valid rows "
-              "(dashed) where the recording has it; phone frame: x right of the screen, y its top "
+              "local_x, local_y, local_z of each heel strike (dark), truth local_* on valid rows "
+              "(wide, light) where the recording has it; phone frame: x right of the screen, y its top "
               "edge, z out of the screen.");
   h << "</section>\n";
   return h.str();
