@@ -80,14 +80,18 @@ TEST(SvgPlot, TitleAndLegendAreAboveThePlotArea) {
   a.x = {0, 1};
   a.y = {0, 1};
   const std::string svg = svg_plot(p, {a});
-  std::smatch m;
-  ASSERT_TRUE(std::regex_search(svg, m, std::regex("<clipPath id=\"plot-area\"><rect x=\"[0-9.]+\" y=\"([0-9.]+)\"")));
-  const double area_top = std::stod(m[1]);
-  ASSERT_TRUE(std::regex_search(svg, m, std::regex("class=\"legend\" x=\"[0-9.]+\" y=\"([0-9.]+)\"")));
-  EXPECT_LT(std::stod(m[1]), area_top);
-  ASSERT_TRUE(std::regex_search(svg, m, std::regex("class=\"title\" x=\"[0-9.]+\" y=\"([0-9.]+)\"")));
-  EXPECT_GT(std::stod(m[1]), 12.0) << "the title's baseline leaves room for its 15 px font";
-  EXPECT_LT(std::stod(m[1]), area_top);
+  // The y attribute of the first element matching `prefix`.
+  auto y_of = [&](const std::string& prefix) {
+    std::smatch m;
+    EXPECT_TRUE(std::regex_search(svg, m, std::regex(prefix + " x=\"[0-9.]+\" y=\"([0-9.]+)\"")))
+        << prefix;
+    return m.empty() ? -1.0 : std::stod(m[1]);
+  };
+  const double area_top = y_of("<clipPath id=\"plot-area\"><rect");
+  EXPECT_LT(y_of("class=\"legend\""), area_top);
+  const double title = y_of("class=\"title\"");
+  EXPECT_GT(title, 12.0) << "the title's baseline leaves room for its 15 px font";
+  EXPECT_LT(title, area_top);
 }
 
 TEST(SvgPlot, LinesBreakAtGapsAndAtWraps) {

@@ -284,7 +284,8 @@ nlohmann::ordered_json sensor_json(const std::vector<SensorSample>& v, const cha
   for (const auto& x : v) norms.push_back(x.v.norm());
   j["t_start_s"] = s.t0;
   j["t_end_s"] = s.t1;
-  j["rate_hz"] = s.median_dt > 0 ? nlohmann::ordered_json(1.0 / s.median_dt) : nlohmann::ordered_json(nullptr);
+  using Json = nlohmann::ordered_json;
+  j["rate_hz"] = s.median_dt > 0 ? Json(1.0 / s.median_dt) : Json(nullptr);
   j["median_interval_ms"] = s.median_dt * 1e3;
   j["jitter_std_ms"] = s.std_dt * 1e3;
   j["interval_p5_ms"] = s.p5_dt * 1e3;

@@ -155,8 +155,8 @@ std::string local_figure(const std::string& id, const Trace& tr, const std::vect
   p.y_ticks = {-1.0, -0.5, 0.0, 0.5, 1.0};
   const char* axis = "xyz";
   std::vector<Series> s;
-  const bool truth_local =
-      std::any_of(tr.truth.begin(), tr.truth.end(), [](const TruthRow& r) { return r.local.has_value(); });
+  const bool truth_local = std::any_of(tr.truth.begin(), tr.truth.end(),
+                                       [](const TruthRow& r) { return r.local.has_value(); });
   // The truth wide and light underneath, the estimate of the same axis in its dark shade on top.
   constexpr const char* kLight[] = {"#aec7e8", "#98df8a", "#c5b0d5"};
   if (truth_local) {
@@ -269,8 +269,8 @@ std::string walk_section(std::size_t index, const WalkInput& in, const WalkOutco
   h << "</div>\n";
   h << figure("local", local_figure(id + "-local", tr, ev),
               "local_x, local_y, local_z of each heel strike (dark), truth local_* on valid rows "
-              "(wide, light) where the recording has it; phone frame: x right of the screen, y its top "
-              "edge, z out of the screen.");
+              "(wide, light) where the recording has it; phone frame: x right of the screen, "
+              "y its top edge, z out of the screen.");
   h << "</section>\n";
   return h.str();
 }
@@ -506,7 +506,8 @@ void write_page(std::ostream& out, const std::vector<WalkInput>& inputs,
   out << "<h1>walkcompass report</h1>\n<p>" << inputs.size() << " recording(s) from";
   for (const auto& p : o.paths) out << " <code>" << xml_escape(p) << "</code>";
   out << ". Local direction method: " << xml_escape(o.est.method) << "; north source: "
-      << xml_escape(o.est.north) << (o.est.smooth ? " (smoothed forward and backward, offline)" : "")
+      << xml_escape(o.est.north)
+      << (o.est.smooth ? " (smoothed forward and backward, offline)" : "")
       << "; step length for the tracks: " << num(o.step_length_m, 2)
       << " m. Headings in degrees clockwise from true north (magnetic north where the recording "
          "gives no site and date). Errors in degrees.</p>\n";
