@@ -15,6 +15,7 @@ namespace {
 constexpr double kLeft = 72.0, kRight = 18.0, kBottom = 50.0;
 constexpr double kTitleY = 22.0, kLegendTop = 34.0, kLegendRow = 18.0;
 constexpr double kCharWidth = 6.6;  // px per character at the 12 px legend font (estimate)
+constexpr double kBoldCharEm = 0.62;  // width of a bold sans-serif character, em (estimate)
 
 std::string fmt(double v, int decimals) {
   char buf[64];
@@ -191,8 +192,12 @@ std::string svg_plot(const Plot& plot, const std::vector<Series>& series) {
   o << "<defs><clipPath id=\"" << clip << "\"><rect x=\"" << px(x0) << "\" y=\"" << px(y0)
     << "\" width=\"" << px(plot_w) << "\" height=\"" << px(plot_h) << "\"/></clipPath></defs>\n";
   o << "<rect width=\"100%\" height=\"100%\" fill=\"white\"/>\n";
+  // A title too long for the figure at 15 px is set smaller rather than clipped.
+  const double title_px = std::clamp(
+      (plot.width - 16.0) / (kBoldCharEm * std::max<double>(1.0, static_cast<double>(plot.title.size()))),
+      8.0, 15.0);
   o << "<text class=\"title\" x=\"" << px(plot.width / 2) << "\" y=\"" << px(kTitleY)
-    << "\" text-anchor=\"middle\" font-size=\"15\" font-weight=\"bold\">"
+    << "\" text-anchor=\"middle\" font-size=\"" << px(title_px) << "\" font-weight=\"bold\">"
     << xml_escape(plot.title) << "</text>\n";
   // Shaded spans, grid, ticks.
   for (const auto& sp : plot.shaded) {

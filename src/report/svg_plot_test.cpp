@@ -94,6 +94,20 @@ TEST(SvgPlot, TitleAndLegendAreAboveThePlotArea) {
   EXPECT_LT(title, area_top);
 }
 
+TEST(SvgPlot, ALongTitleIsSetSmallerNotClipped) {
+  Plot p;
+  p.width = 400;
+  p.title = "short";
+  EXPECT_NE(svg_plot(p, {}).find("font-size=\"15.0\" font-weight=\"bold\""), std::string::npos);
+  p.title = std::string(70, 'w');
+  const std::string svg = svg_plot(p, {});
+  std::smatch m;
+  ASSERT_TRUE(std::regex_search(svg, m, std::regex("font-size=\"([0-9.]+)\" font-weight=\"bold\"")));
+  const double size = std::stod(m[1]);
+  EXPECT_LT(size, 15.0);
+  EXPECT_LE(size * 0.62 * 70, 400 - 16 + 0.5) << "the estimated title width fits the figure";
+}
+
 TEST(SvgPlot, LinesBreakAtGapsAndAtWraps) {
   Plot p;
   Series s;

@@ -5,6 +5,7 @@
 // complementary filter). docs/report.md.
 #include <algorithm>
 #include <cmath>
+#include <cstdint>
 #include <filesystem>
 #include <fstream>
 #include <iomanip>
@@ -98,6 +99,13 @@ std::vector<T> thin(const std::vector<T>& v, std::size_t max) {
 
 // ---- per-walk figures ------------------------------------------------------------------------
 
+/// Appended to the title of a heading figure that has no heading to draw.
+std::string no_heading_note(const Trace& tr, const std::vector<StepEvent>& ev) {
+  if (std::any_of(ev.begin(), ev.end(), [](const StepEvent& e) { return e.heading_deg.has_value(); }))
+    return "";
+  return tr.magnetometer.empty() ? ": none (no magnetometer)" : ": none";
+}
+
 /// Heading over time: truth (valid rows), the estimate, the raw compass; flagged steps shaded.
 std::string heading_figure(const std::string& id, const Trace& tr,
                            const std::vector<StepEvent>& ev, const std::string& north) {
@@ -109,7 +117,8 @@ std::string heading_figure(const std::string& id, const Trace& tr,
   p.y_min = 0.0;
   p.y_max = 360.0;
   p.y_ticks = {0, 90, 180, 270, 360};
-  p.shaded_label = "flagged step (flags != 0)";
+  // Flag 2 (no gyroscope) holds for a whole walk: said above the figures, not shaded.
+  p.shaded_label = "flagged step (a flag other than 2 set)";
   std::vector<Series> s;
   if (tr.has_truth) {
     Series t{"truth (valid rows)", kTruthColor, Series::Style::line, false, true, 2.0, {}, {}};
@@ -130,7 +139,7 @@ std::string heading_figure(const std::string& id, const Trace& tr,
     }
     est.x.push_back(e.t);
     est.y.push_back(e.heading_deg ? *e.heading_deg : NAN);
-    if (e.flags != kStepNone) {
+    if ((e.flags & ~std::uint32_t{kStepNoGyroscope}) != 0) {
       const double half = 0.5 * (e.step_period > 0.0 ? e.step_period : 0.5);
       if (!p.shaded.empty() && p.shaded.back().x1 >= e.t - half)
         p.shaded.back().x1 = e.t + half;
@@ -138,6 +147,7 @@ std::string heading_figure(const std::string& id, const Trace& tr,
         p.shaded.push_back({e.t - half, e.t + half});
     }
   }
+  p.title += no_heading_note(tr, ev);
   s.push_back(std::move(compass));
   s.push_back(std::move(est));
   return report::svg_plot(p, s);
@@ -211,6 +221,7 @@ std::string track_figure(const std::string& id, const Trace& tr, const std::vect
       }
     }
   }
+  p.title += no_heading_note(tr, ev);
   Series start{"start", "#2ca02c", Series::Style::points, false, false, 4.0, {0.0}, {0.0}};
   std::vector<Series> s;
   if (truth.x.size() > 1) s.push_back(std::move(truth));
@@ -258,10 +269,12 @@ std::string walk_section(std::size_t index, const WalkInput& in, const WalkOutco
   }
   if (!tr.has_truth) h << "; no heading truth";
   if (tr.magnetometer.empty()) h << "; no magnetometer: no heading";
+  if (tr.gyroscope.empty()) h << "; no gyroscope: degraded mode (flag 2 on every step)";
   h << ".</p>\n<div class=\"row\">\n";
   h << figure("heading", heading_figure(id + "-heading", tr, ev, o.est.north),
               "Heading of each heel strike (estimate: line; raw compass: dots) against the truth "
-              "where valid; shaded: steps with any flag set (see `walkcompass run --help`).");
+              "where valid; shaded: steps with a flag set (`walkcompass run --help` lists them), "
+              "but for flag 2 (no gyroscope), which holds for the whole walk.");
   h << figure("track", track_figure(id + "-track", tr, ev, o.step_length_m),
               "Each heel strike advances " + num(o.step_length_m, 2) +
                   " m (--step-length) along its heading; the true track takes the truth's "
