@@ -425,7 +425,7 @@ std::string corpus_section(const std::vector<WalkOutcome>& walks, const ReportOp
     return h.str();
   }
   h << "<p>Cumulative distributions of the absolute error at every scored heel strike (the "
-       "paper's figures 11 and 12), per placement from meta.json, pooled over walks: the local "
+       "paper's figures 10 and 18), per placement from meta.json, pooled over walks: the local "
        "direction against truth local_* beside \"PCA, oracle sign\" (principal axis of the "
        "levelled horizontal acceleration over a stride, its sign from the truth) and \"device "
        "y\" (the phone points where one walks; palm); the heading per north source beside the "
