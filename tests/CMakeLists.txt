@@ -49,3 +49,6 @@ add_test(NAME layers.core_includes COMMAND ${CMAKE_COMMAND} -DSOURCE_DIR=${PROJE
   -P ${CMAKE_CURRENT_SOURCE_DIR}/layers.cmake)
 set_tests_properties(layers.core_includes PROPERTIES LABELS unit
   PASS_REGULAR_EXPRESSION "none includes io, eval or sim")
+
+# `walkcompass report` in headless Chromium, the JSON of info and batch (label "report").
+add_subdirectory(report)
