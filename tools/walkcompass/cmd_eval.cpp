@@ -285,25 +285,19 @@ void register_eval(CLI::App& app) {
   auto opts = std::make_shared<EvalOptions>();
   CLI::App* sub = app.add_subcommand(
       "eval",
-      "Accuracy against ground truth: runs the estimator on every trace under CORPUS with a "
-      "truth.csv or steps.csv and prints, per dataset and placement, the local walking direction "
-      "error (degrees: median, 75th, 90th percentile, share of sign flips > 90 deg, coverage; "
-      "all valid rows and straight walking only) beside two baselines (PCA of the levelled "
-      "horizontal acceleration with the sign from the truth; device y axis for the palm), "
-      "the global walking heading (degrees: with the estimated local direction and with the "
-      "true one, 'north only'; beside the raw compass and the gyro + compass complementary "
-      "baseline, which a second run of the estimator supplies at the same events), step "
-      "detection against steps.csv (precision, recall, F1, timing) and the placement "
-      "classifier's confusion matrix against meta.json.");
+      "Accuracy against ground truth: runs the estimator on every recording under CORPUS with a\n"
+      "truth and prints, per dataset and placement, tables of errors in degrees (median, p75,\n"
+      "p90): the local walking direction beside the PCA and device-y baselines, the global\n"
+      "heading beside the raw compass and the complementary filter as north, step detection\n"
+      "against steps.csv and the placement classifier against meta.json. The columns are\n"
+      "explained above each table; docs/accuracy-summary.md reads them.");
   sub->add_option("CORPUS", opts->corpus,
                   "corpus, dataset or trace directories, raw recordings (any format 'run' reads;\n"
                   "truth from the format's waypoints where it has them), or folders of them")
       ->required()
       ->check(CLI::ExistingPath);
   sub->add_option("--json", opts->json, "also write every number (per group, per trace, per "
-                                        "scored event: local errors in scored_events, heading "
-                                        "errors in heading_events, with north only signed) to "
-                                        "this JSON file");
+                                        "scored event) to this JSON file");
   add_estimator_options(*sub, opts->est);
   sub->add_flag("--placement-from-meta", opts->placement_from_meta,
                 "same as --placement meta: use meta.json's placement instead of the classifier (where it is palm, pocket, "

@@ -12,28 +12,14 @@ namespace walkcompass::cli {
 void register_run(CLI::App& app) {
   auto* cmd = app.add_subcommand(
       "run",
-      "Estimate the walking direction at every heel strike of a recording.\n"
-      "Writes CSV, one row per detected heel strike:\n"
-      "  t                 s, heel-strike time on the trace's clock\n"
-      "  step              0, 1, 2, ...\n"
-      "  leg               primary (the leg on the phone's side: larger impact) | secondary\n"
-      "  placement         palm | pocket | swing | ear | unknown (classified, or --placement)\n"
-      "  local_x,_y,_z     walking direction, unit vector in the phone's frame at t, perpendicular\n"
-      "                    to gravity (x right of the screen, y top edge, z out of the screen);\n"
-      "                    empty for the first steps, until an estimate exists\n"
-      "  heading_deg       walking heading, degrees clockwise from true north, [0, 360)\n"
-      "                    (from magnetic north when no location/date is known)\n"
-      "  heading_sigma_deg its 1-sigma, degrees (local and north sigmas in quadrature)\n"
-      "  compass_heading_deg  the same walking direction with the raw compass as north\n"
-      "  north_x,_y,_z     estimated magnetic north, unit vector, phone frame at t\n"
-      "  north_source      robust | tracking | complementary | fusion | imt | compass (see --north)\n"
-      "  step_period       s, current time between heel strikes\n"
-      "  impact            m/s^2, heel-strike peak height\n"
-      "  flags             bit set: 1 warming up, 2 no gyroscope, 4 reset by a sensor gap,\n"
-      "                    16 turning too fast (median of earlier steps), 32 stride incomplete,\n"
-      "                    64 the stride's two steps disagree (median of earlier steps),\n"
-      "                    128 the stride's forward signal is weak (median of earlier steps)\n"
-      "  local_sigma_deg   deg, 1-sigma of local_* (spread of the steps it combines, >= 5)");
+      "Estimate the walking direction at every heel strike of a recording. Writes CSV, one row\n"
+      "per heel strike (README, \"Output\"): t (s), step, leg, placement, local_x,_y,_z (unit\n"
+      "vector, phone frame: x right of the screen, y top edge, z out of it), heading_deg (deg\n"
+      "clockwise from true north; magnetic north without a site), heading_sigma_deg,\n"
+      "compass_heading_deg, north_x,_y,_z, north_source, step_period (s), impact (m/s^2), flags,\n"
+      "local_sigma_deg (deg). flags: 1 warming up, 2 no gyroscope, 4 reset by a sensor gap,\n"
+      "16 turning too fast, 32 stride incomplete, 64 the stride's steps disagree, 128 weak\n"
+      "stride (16, 64, 128: the median of earlier steps).");
   struct Args {
     std::string trace;
     std::string output = "-";
@@ -43,10 +29,9 @@ void register_run(CLI::App& app) {
   };
   auto args = std::make_shared<Args>();
   cmd->add_option("TRACE", args->trace,
-                  "a recording: walkcompass trace directory (format v1), phyphox export, Sensor\n"
-                  "Logger export, MS indoor-location log, IPIN logfile or Inria benchmark\n"
-                  "folder (detected from the path; see docs/formats.md), or any CSV file with\n"
-                  "--columns")
+                  "a recording: walkcompass trace directory, phyphox or Sensor Logger export, MS ILC\n"
+                  "or IPIN log, Inria benchmark folder (detected; docs/formats.md), or a CSV file\n"
+                  "with --columns")
       ->required();
   cmd->add_option("-o,--output", args->output, "output CSV file ('-' = standard output)")
       ->capture_default_str();
@@ -54,13 +39,9 @@ void register_run(CLI::App& app) {
   add_strict_option(*cmd, args->strict);
   add_columns_option(*cmd, args->columns);
   cmd->footer(
-      "Bad input (docs/bad-input.md): rows that cannot be used are skipped and counted; the run\n"
-      "ends with a summary on stderr (rows read, used, rejected per sensor, with the reasons and\n"
-      "the first line numbers; gaps, rate changes, clock jumps, saturation). A gap longer than 1 s\n"
-      "resets the estimator (said on stderr with its time; flag 4 on the next step). Without a\n"
-      "gyroscope the estimate is degraded (flag 2); without a magnetometer heading_deg is empty.\n"
-      "A phone that never walks gives the header only and 'no steps found' on stderr (exit 0).\n"
-      "Exit codes: 0 done, 2 bad input (missing or empty file, bad header, --strict rejection).");
+      "Bad rows are skipped and counted (summary on stderr, docs/bad-input.md); a gap over 1 s\n"
+      "resets the estimator (flag 4). Exit codes: 0 done (also when no step is found), 2 bad\n"
+      "input (missing or empty file, bad header, --strict rejection).");
   cmd->callback([args] {
     std::ofstream file;
     auto open_output = [&]() -> std::ostream& {

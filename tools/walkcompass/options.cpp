@@ -10,75 +10,57 @@ namespace walkcompass::cli {
 
 void add_estimator_options(CLI::App& cmd, EstimatorOptions& o) {
   cmd.add_option("--method", o.method,
-                 "local-direction rules: 'hwa' (corrected from the human-walk analysis: matched\n"
-                 "filter of a stride against the measured forward profile) or 'paper' (MobiSys\n"
-                 "2014 section 4.2 as written: maximum deceleration before the heel strike)")
+                 "local-direction rules: 'hwa' (from the human-walk analysis) or 'paper' (the\n"
+                 "MobiSys 2014 paper's section 4.2 as written)")
       ->check(CLI::IsMember({"hwa", "paper"}))
       ->capture_default_str();
   cmd.add_option("--placement", o.placement,
-                 "where the phone is: auto (classify), palm, pocket, swing, ear, or meta\n"
-                 "(take meta.json's placement)")
+                 "where the phone is carried: auto (classify), palm, pocket, swing, ear, or meta\n"
+                 "(meta.json's placement)")
       ->check(CLI::IsMember({"auto", "palm", "pocket", "swing", "ear", "meta"}))
       ->capture_default_str();
   cmd.add_option("--palm-axis-prior", o.palm_axis_prior,
-                 "0..1: in the palm, pull the walking direction toward the phone's nearest\n"
-                 "screen axis (within 40 deg) while the walk's own estimates say the phone is\n"
-                 "held square (their median within 10 deg of that axis over the last 40 steps,\n"
-                 "or within what --palm-axis-tilt says they cannot resolve); a phone held\n"
-                 "further off square keeps its estimate. 0 = no prior at all")
+                 "0..1: in the palm, pull the direction toward the phone's nearest screen axis\n"
+                 "while the walk shows the phone is held square. 0 = no prior")
       ->check(CLI::Range(0.0, 1.0))
       ->capture_default_str();
   cmd.add_option("--palm-axis-tilt", o.palm_axis_tilt_deg,
-                 "deg: error of the vertical that the palm's direction cannot see (accelerometer\n"
-                 "bias, a hand rocking with the bounce); where the vertical bounce dwarfs the\n"
-                 "forward signal it turns the estimate by this x the rule's sensitivity, so an\n"
-                 "offset from the screen axis within that is no evidence of a phone held off\n"
-                 "square, and the prior pulls (docs/accuracy.md, \"ms-ilc palm\"). 0 = off")
+                 "deg: error of the vertical that the palm's rule cannot see; an offset from the\n"
+                 "screen axis within it is no evidence of a phone held off square. 0 = the\n"
+                 "evidence test alone")
       ->check(CLI::Range(0.0, 45.0))
       ->capture_default_str();
   cmd.add_option("--palm-turn-lead", o.palm_turn_lead,
-                 "s: in the palm, turn the walking direction toward a turn by\n"
-                 "atan(lead x turn rate): held ahead of the body, the phone moves sideways in a\n"
-                 "turn, so its own direction of travel leads the body's (0.5 s: the motion-capture\n"
-                 "fit, docs/accuracy.md). 0 = the body's direction (e.g. for truth from a path)")
+                 "s: in the palm, turn the direction toward a turn by atan(lead x turn rate), the\n"
+                 "phone's own direction of travel. 0 = the body's direction")
       ->check(CLI::Range(0.0, 2.0))
       ->capture_default_str();
   cmd.add_option("--anchor", o.anchor,
-                 "heel-strike anchor signal: auto (by placement), gravity (acceleration along\n"
-                 "gravity), sum (sum of the three axes, the paper's pocket rule)")
+                 "heel-strike signal: auto (by placement), gravity (acceleration along gravity) or\n"
+                 "sum (of the three axes: the paper's pocket rule)")
       ->check(CLI::IsMember({"auto", "gravity", "sum"}))
       ->capture_default_str();
   cmd.add_option("--north", o.north,
-                 "north source for heading_deg: robust (north where most compass readings of\n"
-                 "the last 60 s agree, with its drift: a Tukey-biweight fit that leaves the\n"
-                 "disturbed ones out; for steps in the palm, held level and steady, the plain\n"
-                 "complementary filter's north, which was the better there, and north_source\n"
-                 "says so), tracking (gyro + compass complementary filter that also\n"
-                 "learns the gyroscope's drift, time 15 s), complementary (the plain baseline,\n"
-                 "tau 10 s), fusion (Kalman filter with gated, adaptive compass updates), imt\n"
-                 "(Iterative Magnetic Triangulation, paper section 4.3), compass (raw\n"
-                 "tilt-compensated magnetometer). docs/global.md compares them")
+                 "north for heading_deg: robust (a robust fit of the last 60 s of compass\n"
+                 "readings; in the palm the complementary's north), tracking (gyro + compass,\n"
+                 "learns the drift), complementary (gyro + compass, tau 10 s), fusion (Kalman),\n"
+                 "imt (paper section 4.3) or compass (raw). docs/research/north.md compares them")
       ->check(CLI::IsMember({"robust", "tracking", "complementary", "fusion", "imt", "compass"}))
       ->capture_default_str();
   cmd.add_option("--imt-clean-field", o.imt_clean_field_ut,
-                 "uT; with --north imt: where the field matches the WMM within this (and its\n"
-                 "dip within 2 deg) there is nothing to triangulate and the compass is the fix\n"
-                 "(beyond the paper; 0 = the paper's IMT alone; docs/global.md)")
+                 "uT, with --north imt: where the field matches the WMM within this, the compass\n"
+                 "is the fix. 0 = the paper's IMT alone")
       ->check(CLI::NonNegativeNumber)
       ->capture_default_str();
   cmd.add_option("--north-spread", o.north_spread_ut,
-                 "uT; with --north robust: a 1 s compass reading counts by\n"
-                 "1 / (1 + (spread / this)^2), spread = how much the field (in the levelled\n"
-                 "frame) changed within that second: walking past steel changes it, a clean\n"
-                 "field is steady (docs/global.md, \"Session 10\"). 0 = every reading alike\n"
-                 "(e.g. a phone loose in a bag, whose own motion looks like an unsteady field)")
+                 "uT, with --north robust: a 1 s compass reading counts by 1 / (1 + (spread /\n"
+                 "this)^2), spread = how much the levelled field changed within it. 0 = every\n"
+                 "reading alike")
       ->check(CLI::Range(0.0, 100.0))
       ->capture_default_str();
   cmd.add_flag("--smooth", o.smooth,
-               "offline: north from the readings before AND after each step (robust: the\n"
-               "window fit centred on the step instead of ending at it; other sources: a\n"
-               "Rauch-Tung-Striebel pass over the readings they accepted); not what a phone\n"
-               "gets live. Reads the recording whole (docs/global.md, Smoothing)");
+               "offline: north from the readings before and after each step (more accurate, not\n"
+               "what a phone gets live). Reads the recording whole");
   cmd.add_option("--lat", o.lat_deg, "site latitude, degrees north (default: meta.json)")
       ->check(CLI::Range(-90.0, 90.0));
   cmd.add_option("--lon", o.lon_deg, "site longitude, degrees east (default: meta.json)")
@@ -90,27 +72,16 @@ void add_estimator_options(CLI::App& cmd, EstimatorOptions& o) {
 
 void add_strict_option(CLI::App& cmd, bool& strict) {
   cmd.add_flag("--strict", strict,
-               "stop at the first bad row (malformed or non-finite number, wrong number of\n"
-               "fields, truncated last line, time going backwards or repeated) with\n"
-               "FILE:LINE: what is wrong, exit code 2; by default such rows are skipped and\n"
-               "counted in the summary on stderr (docs/bad-input.md)");
+               "stop at the first bad row with FILE:LINE: what is wrong (exit code 2). By\n"
+               "default bad rows are skipped and counted on stderr (docs/bad-input.md)");
 }
 
 void add_columns_option(CLI::App& cmd, std::string& spec) {
   cmd.add_option("--columns", spec,
-                 "read the recording as a CSV file of any layout, with this column map:\n"
-                 "  KEY=COLUMN[:UNIT],KEY=COLUMN[:UNIT],...\n"
-                 "KEY: t (time), ax ay az (accelerometer, WITH gravity), gx gy gz (gyroscope),\n"
-                 "mx my mz (magnetometer); t and ax ay az required, gyroscope and magnetometer\n"
-                 "optional (all three axes or none). COLUMN: a header name, or a column number\n"
-                 "(1 = first) for a file without a header; -COLUMN flips the sign. UNIT on t:\n"
-                 "s (default), ms, us, ns; on any one axis of a sensor, for its three axes:\n"
-                 "m/s^2 (default) or g; rad/s (default) or deg/s; uT (default), nT, mT or G.\n"
-                 "Axes: the phone's, Android convention (x right, y top edge, z out of the\n"
-                 "screen); map and negate columns to get there. Separator: ';' or tab when the\n"
-                 "first line has one (then decimal commas are read), else ','. Example:\n"
-                 "  --columns t=timestamp_ms:ms,ax=acc_x:g,ay=acc_y,az=acc_z,gx=gyr_x:deg/s,gy=gyr_y,gz=gyr_z\n"
-                 "(docs/formats.md, 'Any CSV file')");
+                 "read a CSV file of any layout with this column map, KEY=COLUMN[:UNIT],... (keys\n"
+                 "t, ax ay az with gravity, gx gy gz, mx my mz; units s ms us ns, m/s^2 g, rad/s\n"
+                 "deg/s, uT nT mT G). Example, docs/formats.md 'Any CSV file' has more:\n"
+                 "  --columns t=timestamp_ms:ms,ax=acc_x:g,ay=acc_y,az=acc_z");
 }
 
 std::optional<io::ColumnMap> column_map(const std::string& spec) {
