@@ -285,31 +285,25 @@ void register_eval(CLI::App& app) {
   auto opts = std::make_shared<EvalOptions>();
   CLI::App* sub = app.add_subcommand(
       "eval",
-      "Accuracy against ground truth: runs the estimator on every recording under CORPUS with a\n"
-      "truth and prints, per dataset and placement, tables of errors in degrees (median, p75,\n"
-      "p90): the local walking direction beside the PCA and device-y baselines, the global\n"
-      "heading beside the raw compass and the complementary filter as north, step detection\n"
-      "against steps.csv and the placement classifier against meta.json. The columns are\n"
-      "explained above each table; docs/accuracy-summary.md reads them.");
+      "Accuracy against ground truth of every recording under CORPUS with a truth, per dataset\n"
+      "and placement: the local direction, the heading (beside the compass and complementary\n"
+      "baselines), step detection and placement (docs/accuracy-summary.md reads the tables).");
   sub->add_option("CORPUS", opts->corpus,
-                  "corpus, dataset or trace directories, raw recordings (any format 'run' reads;\n"
-                  "truth from the format's waypoints where it has them), or folders of them")
+                  "recordings (any format 'run' reads) or folders of them")
       ->required()
       ->check(CLI::ExistingPath);
   sub->add_option("--json", opts->json, "also write every number (per group, per trace, per "
                                         "scored event) to this JSON file");
   add_estimator_options(*sub, opts->est);
   sub->add_flag("--placement-from-meta", opts->placement_from_meta,
-                "same as --placement meta: use meta.json's placement instead of the classifier (where it is palm, pocket, "
-                "swing or ear)");
+                "same as --placement meta");
   sub->add_option("--filter", opts->filter, "only traces whose path contains SUBSTRING");
   sub->add_flag("--per-trace", opts->per_trace, "also print one row per trace (local direction and global heading)");
   sub->add_flag("--by-os", opts->by_os, "also split the groups by meta.json's os");
   sub->add_flag("--json-no-events", opts->no_events_in_json,
                 "leave the per-event error lists out of the JSON file");
   sub->add_option("--drop-sensor", opts->drop_sensors,
-                  "ignore this sensor of every recording (gyroscope: degraded mode; magnetometer:\n"
-                  "no heading), to measure what it costs; may be repeated")
+                  "ignore this sensor of every recording, to measure what it costs; repeatable")
       ->check(CLI::IsMember({"gyroscope", "magnetometer"}));
   add_strict_option(*sub, opts->strict);
   sub->add_option("-j,--jobs", opts->jobs,

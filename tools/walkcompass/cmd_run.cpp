@@ -14,12 +14,10 @@ void register_run(CLI::App& app) {
       "run",
       "Estimate the walking direction at every heel strike of a recording. Writes CSV, one row\n"
       "per heel strike (README, \"Output\"): t (s), step, leg, placement, local_x,_y,_z (unit\n"
-      "vector, phone frame: x right of the screen, y top edge, z out of it), heading_deg (deg\n"
-      "clockwise from true north; magnetic north without a site), heading_sigma_deg,\n"
+      "vector, phone frame), heading_deg (deg clockwise from true north), heading_sigma_deg,\n"
       "compass_heading_deg, north_x,_y,_z, north_source, step_period (s), impact (m/s^2), flags,\n"
-      "local_sigma_deg (deg). flags: 1 warming up, 2 no gyroscope, 4 reset by a sensor gap,\n"
-      "16 turning too fast, 32 stride incomplete, 64 the stride's steps disagree, 128 weak\n"
-      "stride (16, 64, 128: the median of earlier steps).");
+      "local_sigma_deg (deg). flags: 1 warming up, 2 no gyroscope, 4 gap reset, 16 turning,\n"
+      "32 incomplete, 64 steps disagree, 128 weak stride (16, 64, 128: earlier steps' median).");
   struct Args {
     std::string trace;
     std::string output = "-";
@@ -39,9 +37,8 @@ void register_run(CLI::App& app) {
   add_strict_option(*cmd, args->strict);
   add_columns_option(*cmd, args->columns);
   cmd->footer(
-      "Bad rows are skipped and counted (summary on stderr, docs/bad-input.md); a gap over 1 s\n"
-      "resets the estimator (flag 4). Exit codes: 0 done (also when no step is found), 2 bad\n"
-      "input (missing or empty file, bad header, --strict rejection).");
+      "Bad rows are skipped and counted on stderr (docs/bad-input.md); a gap over 1 s resets\n"
+      "the estimator (flag 4). Exit codes: 0 done, 2 bad input (README, \"Commands\").");
   cmd->callback([args] {
     std::ofstream file;
     auto open_output = [&]() -> std::ostream& {
