@@ -245,14 +245,10 @@ void register_batch(CLI::App& app) {
   auto o = std::make_shared<BatchOptions>();
   auto* cmd = app.add_subcommand(
       "batch",
-      "Run `walkcompass run` on many recordings in parallel: every walkcompass trace directory\n"
-      "found under each DIR (or DIR itself: a trace directory or a recording in any format\n"
-      "`run` reads) gives OUTDIR/<its path relative to DIR>.csv, with the columns of `run`.\n"
-      "Progress on stderr (a bar on a terminal, one line per recording otherwise), a summary\n"
-      "table on stdout (trace, steps, duration_s = recorded time, time_s = processing time,\n"
-      "rejected = input rows skipped as unusable, status). A recording that fails (unreadable,\n"
-      "or any rejected row with --strict) is reported and the others go on; the exit status is\n"
-      "non-zero when any failed. `walkcompass run` on one recording lists the rejected rows.");
+      "Run `walkcompass run` on many recordings in parallel: every recording found under each\n"
+      "DIR gives OUTDIR/<its path relative to DIR>.csv with the columns of `run`. Progress on\n"
+      "stderr, a summary table on stdout (trace, steps, duration_s recorded, time_s processing,\n"
+      "rejected rows, status). A recording that fails is reported and the others go on (exit 1).");
   cmd->add_option("DIR", o->inputs, "directories holding recordings, or recordings")->required();
   cmd->add_option("-o,--output-dir", o->output_dir, "directory for the CSV files (created)")
       ->required();

@@ -65,7 +65,8 @@ void add_estimator_options(CLI::App& cmd, EstimatorOptions& o) {
       ->check(CLI::Range(-90.0, 90.0));
   cmd.add_option("--lon", o.lon_deg, "site longitude, degrees east (default: meta.json)")
       ->check(CLI::Range(-180.0, 360.0));
-  cmd.add_option("--alt-km", o.alt_km, "site height above the WGS-84 ellipsoid, km");
+  cmd.add_option("--alt-km", o.alt_km,
+                 "site height above the WGS-84 ellipsoid, km, with --lat --lon (default 0)");
   cmd.add_option("--date", o.date,
                  "date of the recording, decimal year or YYYY-MM-DD (default: meta.json)");
 }
