@@ -354,30 +354,18 @@ void register_eval(CLI::App& app) {
   auto opts = std::make_shared<EvalOptions>();
   CLI::App* sub = app.add_subcommand(
       "eval",
-      "Accuracy against ground truth: runs the estimator on every trace under CORPUS with a "
-      "truth.csv or steps.csv and prints, per dataset and placement, the local walking direction "
-      "error (degrees: median, 75th, 90th percentile, share of sign flips > 90 deg, coverage; "
-      "all valid rows and straight walking only) beside two baselines (PCA of the levelled "
-      "horizontal acceleration with the sign from the truth; device y axis for the palm), "
-      "the global walking heading (degrees: with the estimated local direction and with the "
-      "true one, 'north only'; beside the raw compass, the gyro + compass complementary "
-      "baseline, which a second run of the estimator supplies at the same events, and the naive "
-      "phone compass: device y with the tilt-compensated compass), step "
-      "detection against steps.csv (precision, recall, F1, timing) and the placement "
-      "classifier's confusion matrix against meta.json.");
+      "Accuracy against ground truth of every recording under CORPUS with a truth, per dataset\n"
+      "and placement: the local direction, the heading (beside the compass, complementary and\n"
+      "phone-compass baselines), step detection and placement (docs/accuracy-summary.md).");
   sub->add_option("CORPUS", opts->corpus,
-                  "corpus, dataset or trace directories, raw recordings (any format 'run' reads;\n"
-                  "truth from the format's waypoints where it has them), or folders of them")
+                  "recordings (any format 'run' reads) or folders of them")
       ->required()
       ->check(CLI::ExistingPath);
   sub->add_option("--json", opts->json, "also write every number (per group, per trace, per "
-                                        "scored event: local errors in scored_events, heading "
-                                        "errors in heading_events, with north only signed) to "
-                                        "this JSON file");
+                                        "scored event) to this JSON file");
   add_estimator_options(*sub, opts->est);
   sub->add_flag("--placement-from-meta", opts->placement_from_meta,
-                "same as --placement meta: use meta.json's placement instead of the classifier (where it is palm, pocket, "
-                "swing or ear)");
+                "same as --placement meta");
   sub->add_option("--filter", opts->filter, "only traces whose path contains SUBSTRING");
   sub->add_flag("--per-trace", opts->per_trace, "also print one row per trace (local direction and global heading)");
   sub->add_flag("--by-os", opts->by_os, "also split the groups by meta.json's os");
@@ -396,8 +384,7 @@ void register_eval(CLI::App& app) {
   sub->add_flag("--json-no-events", opts->no_events_in_json,
                 "leave the per-event error lists out of the JSON file");
   sub->add_option("--drop-sensor", opts->drop_sensors,
-                  "ignore this sensor of every recording (gyroscope: degraded mode; magnetometer:\n"
-                  "no heading), to measure what it costs; may be repeated")
+                  "ignore this sensor of every recording, to measure what it costs; repeatable")
       ->check(CLI::IsMember({"gyroscope", "magnetometer"}));
   add_strict_option(*sub, opts->strict);
   sub->add_option("-j,--jobs", opts->jobs,
