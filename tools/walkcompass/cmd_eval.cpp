@@ -370,14 +370,10 @@ void register_eval(CLI::App& app) {
   sub->add_flag("--per-trace", opts->per_trace, "also print one row per trace (local direction and global heading)");
   sub->add_flag("--by-os", opts->by_os, "also split the groups by meta.json's os");
   sub->add_flag("--by-walker", opts->by_walker,
-                "also split the groups by walker (inria-attitude: the trace name's first field;\n"
-                "nju-pdr: the member number after 'Walk-'; oxford-steps: the second field)");
+                "also split the groups by walker (from the trace names: docs/research/generalisation.md)");
   sub->add_option("--remount", opts->remount,
-                  "also score every walk with the phone's frame turned by N fixed rotations\n"
-                  "(every sensor vector and the truth's local direction: physically exact; palm:\n"
-                  "quarter turns about the screen normal plus up to +-20 deg tilt, others: any\n"
-                  "rotation), with the classifier and with meta.json's placement; a table of the\n"
-                  "spread over the mounts per placement")
+                  "also score every walk with the phone re-mounted by N fixed rotations (palm:\n"
+                  "about the screen normal, +-20 deg tilt); a table of the spread over mounts")
       ->check(CLI::Range(0, 1000));
   sub->add_option("--remount-seed", opts->remount_seed, "seed of the --remount rotations")
       ->capture_default_str();
