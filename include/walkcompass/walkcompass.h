@@ -210,6 +210,15 @@ WC_API wc_status wc_reset(wc_estimator* h);
 /** Samples ignored so far because they were out of time order or not finite (0 for NULL). */
 WC_API uint64_t wc_rejected_samples(const wc_estimator* h);
 
+/** Events lost so far because more than 512 waited unpolled (the oldest are overwritten): poll
+ * after every push. 0 for NULL; cleared by wc_reset. */
+WC_API uint64_t wc_dropped_events(const wc_estimator* h);
+
+/** Samples used although pushed more than 0.1 s after a newer sample of another sensor (e.g. a
+ * gyroscope delivered late in batches): the estimate around them lags, so push every sensor as
+ * it arrives, in time order. 0 for NULL; cleared by wc_reset. */
+WC_API uint64_t wc_late_samples(const wc_estimator* h);
+
 /** A static English description of a status code (never NULL). */
 WC_API const char* wc_status_message(wc_status status);
 

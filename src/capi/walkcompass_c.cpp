@@ -16,10 +16,17 @@ struct wc_estimator {
   walkcompass::Estimator est;
   std::string last_error;
   std::uint64_t invalid = 0;  // samples refused here as not finite (the estimator never saw them)
+  std::uint64_t late = 0;     // samples used although older than another sensor's newest
+  double newest_t = -1e300;   // s, the newest sample time pushed, any sensor
   walkcompass::StepEvent scratch;  // reused by wc_poll (no StepEvent built per call)
 };
 
 namespace {
+
+/// s: a sample more than this behind the newest sample of any sensor is late (wc_late_samples).
+/// The estimator uses samples in the order they are pushed: a gyroscope delivered 0.2 s late
+/// turns the attitude late and the heading with it.
+constexpr double kLateS = 0.1;
 
 using walkcompass::EstimatorSettings;
 using walkcompass::Placement;
@@ -66,6 +73,8 @@ wc_status push(wc_estimator* h, walkcompass::SensorKind kind, double t, double x
     if (h->est.rejected_samples() != before)
       return fail(h, WC_ERR_OUT_OF_ORDER,
                   "sample older than the previous one of the same sensor: ignored");
+    if (t < h->newest_t - kLateS) ++h->late;
+    if (t > h->newest_t) h->newest_t = t;
     return ok(h);
   } catch (const std::bad_alloc&) {
     return fail(h, WC_ERR_OUT_OF_MEMORY, nullptr);
@@ -204,6 +213,8 @@ wc_status wc_reset(wc_estimator* h) {
   try {
     h->est.reset();
     h->invalid = 0;
+    h->late = 0;
+    h->newest_t = -1e300;
     return ok(h);
   } catch (const std::bad_alloc&) {
     return fail(h, WC_ERR_OUT_OF_MEMORY, nullptr);
@@ -217,6 +228,12 @@ wc_status wc_reset(wc_estimator* h) {
 uint64_t wc_rejected_samples(const wc_estimator* h) {
   return h ? static_cast<uint64_t>(h->est.rejected_samples()) + h->invalid : 0;
 }
+
+uint64_t wc_dropped_events(const wc_estimator* h) {
+  return h ? static_cast<uint64_t>(h->est.dropped_events()) : 0;
+}
+
+uint64_t wc_late_samples(const wc_estimator* h) { return h ? h->late : 0; }
 
 const char* wc_status_message(wc_status status) {
   switch (status) {
