@@ -66,6 +66,16 @@ set_target_properties(walkcompass PROPERTIES POSITION_INDEPENDENT_CODE ON)
 # meta.json is parsed with nlohmann/json (header-only, private to the library).
 find_package(nlohmann_json 3 REQUIRED)
 target_link_libraries(walkcompass PRIVATE nlohmann_json::nlohmann_json)
+# Zipped exports (phyphox, Sensor Logger) are read with libzip (Debian libzip-dev) when present;
+# without it a zip is refused with "unzip first" (src/io/zip_export.cpp).
+# (Found by file: Debian's libzip CMake package names tools of another package.)
+find_path(WALKCOMPASS_LIBZIP_INCLUDE zip.h)
+find_library(WALKCOMPASS_LIBZIP_LIBRARY zip)
+if(WALKCOMPASS_LIBZIP_INCLUDE AND WALKCOMPASS_LIBZIP_LIBRARY)
+  target_link_libraries(walkcompass PRIVATE ${WALKCOMPASS_LIBZIP_LIBRARY})
+  set_source_files_properties(src/io/zip_export.cpp PROPERTIES COMPILE_DEFINITIONS
+    WALKCOMPASS_HAVE_LIBZIP=1)
+endif()
 
 # ---- command-line tool -----------------------------------------------------------------------
 if(WALKCOMPASS_BUILD_TOOL)

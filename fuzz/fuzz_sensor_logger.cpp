@@ -4,5 +4,5 @@
 
 extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size) {
   using walkcompass::io::RecordingFormat;
-  return walkcompass::fuzz::fuzz_dir_format({"Metadata.csv", "TotalAcceleration.csv", "Accelerometer.csv", "Gravity.csv", "Gyroscope.csv", "Magnetometer.csv"}, RecordingFormat::sensor_logger, data, size);
+  return walkcompass::fuzz::fuzz_dir_format({"Metadata.csv", "TotalAcceleration.csv", "Accelerometer.csv", "Gravity.csv", "Gyroscope.csv", "Magnetometer.csv", "Location.csv", "meta.json"}, RecordingFormat::sensor_logger, data, size);
 }

@@ -17,7 +17,7 @@ mkdir -p "$out"
 declare -A names=(
   [trace_dir]="accelerometer.csv|gyroscope.csv|magnetometer.csv|truth.csv|steps.csv|meta.json"
   [phyphox]="Accelerometer.csv|Gyroscope.csv|Magnetometer.csv|Linear Acceleration.csv|Location.csv|meta/device.csv|meta/time.csv"
-  [sensor_logger]="Metadata.csv|TotalAcceleration.csv|Accelerometer.csv|Gravity.csv|Gyroscope.csv|Magnetometer.csv"
+  [sensor_logger]="Metadata.csv|TotalAcceleration.csv|Accelerometer.csv|Gravity.csv|Gyroscope.csv|Magnetometer.csv|Location.csv|meta.json"
   [inria_android]="accelerometer.txt|gyroscope-calibrated.txt|gyroscope.txt|magnetometer-calibrated.txt|magnetometer.txt|record.properties|timeAlignment.txt"
   [inria_ios]="description.txt|accelerometer.txt|gyroscope.txt|magnetometer-calibrated.txt|magnetometer.txt|timeAlignment.txt"
 )

@@ -27,4 +27,5 @@ endif()
 # The command-line tool, tested through CTest (cli label).
 if(WALKCOMPASS_BUILD_TOOL)
   include(${CMAKE_CURRENT_SOURCE_DIR}/cli_tests.cmake OPTIONAL)
+  include(${CMAKE_CURRENT_SOURCE_DIR}/cli/bad_input_tests.cmake)
 endif()

@@ -15,6 +15,54 @@
 
 namespace walkcompass::io::detail {
 
+std::string printable(std::string_view text, std::size_t max_bytes) {
+  std::string out;
+  const std::size_t n = std::min(text.size(), max_bytes);
+  out.reserve(n + 16);
+  static constexpr char kHex[] = "0123456789abcdef";
+  std::size_t i = 0;
+  while (i < n) {
+    const auto c = static_cast<unsigned char>(text[i]);
+    if (c >= 0x20 && c < 0x7f) {
+      out += static_cast<char>(c);
+      ++i;
+      continue;
+    }
+    // A well-formed UTF-8 sequence (a degree sign in a header) is kept as it is.
+    const std::size_t len = c >= 0xc2 && c <= 0xdf   ? 2
+                            : c >= 0xe0 && c <= 0xef ? 3
+                            : c >= 0xf0 && c <= 0xf4 ? 4
+                                                     : 0;
+    bool utf8 = len > 0 && i + len <= n;
+    for (std::size_t k = 1; utf8 && k < len; ++k)
+      utf8 = (static_cast<unsigned char>(text[i + k]) & 0xc0) == 0x80;
+    if (utf8 && len == 2 && c == 0xc2 && static_cast<unsigned char>(text[i + 1]) < 0xa0)
+      utf8 = false;  // U+0080..U+009F: C1 control characters
+    if (utf8 && len == 3 && c == 0xe2) {
+      // Bidirectional overrides and isolates (U+202A..U+202E, U+2066..U+2069) reorder a line.
+      const auto b1 = static_cast<unsigned char>(text[i + 1]);
+      const auto b2 = static_cast<unsigned char>(text[i + 2]);
+      if ((b1 == 0x80 && b2 >= 0xaa && b2 <= 0xae) || (b1 == 0x81 && b2 >= 0xa6 && b2 <= 0xa9))
+        utf8 = false;
+    }
+    if (utf8) {
+      out.append(text.substr(i, len));
+      i += len;
+      continue;
+    }
+    if (c == '\t') {
+      out += "\\t";
+    } else {
+      out += "\\x";
+      out += kHex[c >> 4];
+      out += kHex[c & 15];
+    }
+    ++i;
+  }
+  if (text.size() > max_bytes) out += "... (" + std::to_string(text.size()) + " bytes)";
+  return out;
+}
+
 namespace {
 
 std::string_view trim(std::string_view s) noexcept {
@@ -23,18 +71,7 @@ std::string_view trim(std::string_view s) noexcept {
   return s;
 }
 
-std::string quote(std::string_view s) {
-  constexpr std::size_t kMax = 40;
-  std::string q = "'";
-  if (s.size() > kMax) {
-    q.append(s.substr(0, kMax));
-    q += "...";
-  } else {
-    q.append(s);
-  }
-  q += "'";
-  return q;
-}
+std::string quote(std::string_view s) { return "'" + printable(s, 40) + "'"; }
 
 std::string join(const std::vector<std::string_view>& cols, std::size_t n) {
   std::string s;
@@ -426,8 +463,18 @@ bool CsvReader::next_line(std::string_view& line) {
 
 void CsvReader::split(std::string_view line) {
   fields_.clear();
+  // Once the header is known, a row with more fields than it is wrong whatever they hold: the
+  // rest are counted, not kept (a 10 MB line of commas costs no memory beyond the line).
+  const std::size_t keep = header_.empty() ? kMaxColumns + 1 : header_.size() + 1;
   std::size_t start = 0;
+  field_count_ = 0;
   while (true) {
+    if (fields_.size() == keep) {
+      field_count_ += 1 + static_cast<std::size_t>(std::count(
+                              line.begin() + static_cast<std::ptrdiff_t>(start), line.end(), delim_));
+      break;
+    }
+    ++field_count_;
     const std::size_t comma = line.find(delim_, start);
     if (comma == std::string_view::npos) {
       fields_.push_back(trim(line.substr(start)));
@@ -497,10 +544,13 @@ std::size_t CsvReader::read_header(const std::vector<std::string_view>& columns,
     throw InputError(name_, 0, "empty file: expected the header line '" + expected + "'");
   }
   split(line);
+  if (field_count_ > kMaxColumns)
+    fail("header: " + std::to_string(field_count_) + " columns (more than " +
+         std::to_string(kMaxColumns) + "): not a CSV recording");
   std::vector<std::string> found;
   found.reserve(fields_.size());
   for (const auto f : fields_) found.emplace_back(f);
-  const std::string found_text = join(found);
+  const std::string found_text = printable(join(found), 200);
   std::string both = " (expected header '" + expected + "', found '" + found_text + "')";
   if (delim_ == ',' && found.size() == 1 &&
       (found[0].find(';') != std::string::npos || found[0].find('\t') != std::string::npos))
@@ -509,13 +559,13 @@ std::size_t CsvReader::read_header(const std::vector<std::string_view>& columns,
   for (std::size_t i = 0; i < found.size() && i < columns.size(); ++i) {
     if (found[i] != columns[i]) {
       fail("header column " + std::to_string(i + 1) + ": expected '" + std::string(columns[i]) +
-           "', found '" + found[i] + "'" + both);
+           "', found " + quote(found[i]) + both);
     }
   }
   const std::size_t n = found.size();
   if (n > counts.back()) {
-    fail("header column " + std::to_string(counts.back() + 1) + ": unexpected column '" +
-         found[counts.back()] + "'" + both);
+    fail("header column " + std::to_string(counts.back() + 1) + ": unexpected column " +
+         quote(found[counts.back()]) + both);
   }
   bool ok = false;
   for (const std::size_t c : counts) ok = ok || c == n;
@@ -553,10 +603,10 @@ bool CsvReader::next_row() {
       log_->reject(e);
     }
     split(line);
-    if (fields_.size() != header_.size()) {
+    if (field_count_ != header_.size()) {
       std::string msg = "expected " + std::to_string(header_.size()) + " fields (" +
-                        join(header_) + "), found " + std::to_string(fields_.size());
-      if (delim_ == ',' && fields_.size() > header_.size())
+                        printable(join(header_), 200) + "), found " + std::to_string(field_count_);
+      if (delim_ == ',' && field_count_ > header_.size())
         msg += " (decimal commas? numbers need a decimal point)";
       const RowError e(name_, line_no_, "wrong field count", msg);
       if (log_ == nullptr) throw e;

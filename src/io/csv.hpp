@@ -59,6 +59,11 @@ class RowLog {
   bool strict_;
 };
 
+/// `text` fit for a terminal and a log: at most `max_bytes` of it, control and other
+/// non-printable bytes (not well-formed UTF-8) written as \xNN, a tab as \t, and when cut,
+/// "... (N bytes)" after it.
+[[nodiscard]] std::string printable(std::string_view text, std::size_t max_bytes);
+
 /// The reason a field that is not a finite number is rejected for: "non-finite value" (NaN,
 /// Inf), "number out of range", "decimal comma" ("0,5": a decimal point is needed),
 /// "empty field" or "malformed number"; and the message (quoting the text, naming `what`).
@@ -93,6 +98,9 @@ void append_shortest(std::string& out, double v);
 
 class CsvReader {
  public:
+  /// A header with more columns than this is refused (no recording has as many; memory stays
+  /// bounded by the line).
+  static constexpr std::size_t kMaxColumns = 10000;
   /// Opens a file (read in blocks as rows are asked for). Throws InputError(path, 0, ...) when it
   /// cannot be opened.
   [[nodiscard]] static CsvReader from_file(const std::string& path);
@@ -182,7 +190,8 @@ class CsvReader {
   std::size_t line_no_ = 0;
   std::size_t rows_ = 0;
   std::vector<std::string> header_;
-  std::vector<std::string_view> fields_;
+  std::vector<std::string_view> fields_;  // at most the header's count + 1 (see split)
+  std::size_t field_count_ = 0;            // fields of the current line, all counted
   std::size_t pending_blank_ = 0;    // line number of a blank line not yet known to be trailing
   RowLog* log_ = nullptr;            // where bad rows are counted (nullptr: thrown)
   char delim_ = ',';

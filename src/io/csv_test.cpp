@@ -342,3 +342,38 @@ TEST(CsvNextNumbers, FileReadInBlocksSameAsLineByLine) {
   }
   std::filesystem::remove(path);
 }
+
+// Pathological lines (docs/bad-input.md, "Pathological input"): a row of a million commas is one
+// bad row with its true field count, and its fields are not kept (memory bounded by the line).
+TEST(CsvBoundedCost, AHugeRowOfCommasIsOneCountedRow) {
+  const std::string text = "t,x,y,z\n0,1,2,3\n" + std::string(1000000, ',') + "\n0.01,1,2,3\n";
+  const Read r = read_all(detail::CsvReader::from_string("accelerometer.csv", text), false);
+  EXPECT_EQ(r.samples.size(), 2U);
+  EXPECT_NE(r.summary.find("1 x wrong field count, line 3: expected 4 fields (t,x,y,z), found 1000001"),
+            std::string::npos)
+      << r.summary;
+}
+
+TEST(CsvBoundedCost, AHeaderOfTooManyColumnsIsRefused) {
+  const std::string text = std::string(20000, ',') + "\n";
+  const Read r = read_all(detail::CsvReader::from_string("accelerometer.csv", text), false);
+  EXPECT_NE(r.error.find("header: 20001 columns (more than 10000): not a CSV recording"),
+            std::string::npos)
+      << r.error;
+}
+
+// Quoted text: capped, control bytes and broken UTF-8 escaped, well-formed UTF-8 kept.
+TEST(CsvBoundedCost, QuotedTextIsCappedAndEscaped) {
+  EXPECT_EQ(detail::printable("abc", 10), "abc");
+  EXPECT_EQ(detail::printable("a\x1b[2Jb\tc\x7f", 20), "a\\x1b[2Jb\\tc\\x7f");
+  EXPECT_EQ(detail::printable("Latitude (\xc2\xb0)", 20), "Latitude (\xc2\xb0)");
+  EXPECT_EQ(detail::printable("\xff\xc2", 20), "\\xff\\xc2");
+  EXPECT_EQ(detail::printable("a\xc2\x9b" "b", 20), "a\\xc2\\x9bb");            // C1 control
+  EXPECT_EQ(detail::printable("a\xe2\x80\xae" "b", 20), "a\\xe2\\x80\\xaeb");  // bidi override
+  EXPECT_EQ(detail::printable(std::string(100, 'x'), 5), "xxxxx... (100 bytes)");
+  const std::string text = "t,x,y,z\n0,1,2,3\n0.01,\x01\x02" + std::string(5000, 'q') + ",2,3\n";
+  const Read r = read_all(detail::CsvReader::from_string("accelerometer.csv", text), false);
+  EXPECT_NE(r.summary.find("malformed number '\\x01\\x02qqq"), std::string::npos) << r.summary;
+  EXPECT_NE(r.summary.find("... (5002 bytes)' in column 'x'"), std::string::npos) << r.summary;
+  EXPECT_LT(r.summary.size(), 1000U);
+}

@@ -87,7 +87,12 @@ void print_summary(std::ostream& out, const InputSummary& summary, std::string_v
       out << ": " << r.example << '\n';
     }
   }
-  for (const auto& w : summary.warnings) out << prefix << "warning: " << w << '\n';
+  // Bounded output: the first kWarningsShown warnings, then their count.
+  const std::size_t shown = std::min(summary.warnings.size(), kWarningsShown);
+  for (std::size_t i = 0; i < shown; ++i) out << prefix << "warning: " << summary.warnings[i] << '\n';
+  if (summary.warnings.size() > shown)
+    out << prefix << "warning: " << summary.warnings.size() - shown
+        << " more warning(s) (not listed)\n";
 }
 
 }  // namespace walkcompass::io

@@ -9,6 +9,7 @@
 #include "readers/common.hpp"
 #include "readers/generic_csv.hpp"
 #include "sensor_check.hpp"
+#include "zip_export.hpp"
 #include "walkcompass/io/trace_io.hpp"
 
 namespace walkcompass::io {
@@ -109,6 +110,14 @@ std::string sidecar_meta_path(const std::string& path) {
 }
 
 RecordingFormat detect_format(const std::string& path) {
+  if (detail::is_zip_file(path)) {
+    try {
+      const detail::ExtractedZip zip(path);
+      return detect_format(zip.root());
+    } catch (const std::exception&) {
+      return RecordingFormat::unknown;  // read_recording says why
+    }
+  }
   if (is_file(path)) return detect_file(path);
   if (!is_dir(path)) return RecordingFormat::unknown;
   if (is_trace_dir(path)) return RecordingFormat::walkcompass;
@@ -129,7 +138,74 @@ RecordingFormat detect_format(const std::string& path) {
   return RecordingFormat::unknown;
 }
 
+namespace {
+
+// For a file that may be a CSV of another layout: how to read it with --columns, with an
+// example built from its own header when it has one.
+std::string columns_hint(const std::string& path) {
+  if (!is_file(path)) return "";
+  const std::string head = readers::first_line(path);
+  const char delim = head.find(';') != std::string::npos    ? ';'
+                     : head.find('\t') != std::string::npos ? '\t'
+                                                            : ',';
+  std::vector<std::string_view> cols;
+  readers::split(head, delim, cols);
+  std::string hint =
+      "; a CSV file of another layout is read with --columns, which names the column of time and "
+      "of each axis with its unit, e.g. --columns t=time:ms,ax=acc_x:g,ay=acc_y,az=acc_z";
+  double number = 0.0;
+  if (cols.size() >= 4 && !detail::parse_double(cols[0], number)) {
+    hint += "; this file's columns: ";
+    std::string names;
+    for (std::size_t i = 0; i < cols.size() && i < 12; ++i)
+      names += (i ? "," : "") + std::string(readers::unquote(cols[i]));
+    if (cols.size() > 12) names += ",...";
+    hint += detail::printable(names, 200);
+  }
+  return hint + " (docs/formats.md, \"Any CSV file\")";
+}
+
+// A zipped export: extracted to a temporary directory and read there; every path in the report,
+// the summary and the errors names the archive ("ZIP!/Accelerometer.csv").
+Trace read_zip(const std::string& path, const ReadOptions& options) {
+  const detail::ExtractedZip zip(path);
+  ReadReport local;
+  ReadOptions inner = options;
+  if (!inner.report) inner.report = &local;
+  Trace trace;
+  try {
+    trace = read_recording(zip.root(), inner);
+  } catch (const InputError& e) {
+    throw InputError(zip.rename_paths(e.file()), e.line(), zip.rename_paths(e.message()));
+  }
+  ReadReport& report = *inner.report;
+  for (auto* list : {&report.files, &report.notes, &report.ignored, &report.units})
+    for (auto& s : *list) s = zip.rename_paths(s);
+  report.clock = zip.rename_paths(report.clock);
+  report.notes.insert(report.notes.begin(),
+                      "zip: " + std::to_string(zip.files()) + " files extracted from " + path +
+                          " and read as the export folder inside");
+  if (inner.summary) {
+    for (auto& st : inner.summary->streams) {
+      st.file = zip.rename_paths(st.file);
+      for (auto& r : st.reasons) r.example = zip.rename_paths(r.example);
+    }
+    for (auto& w : inner.summary->warnings) w = zip.rename_paths(w);
+  }
+  trace.path = path;
+  if (const std::string side = sidecar_meta_path(path); is_file(side)) {
+    merge_meta(trace.meta, read_meta_file(side));
+    report.files.push_back(side);
+    report.notes.push_back("meta: " + side + " (walkcompass meta.json beside the recording) "
+                           "replaces the fields it sets");
+  }
+  return trace;
+}
+
+}  // namespace
+
 Trace read_recording(const std::string& path, const ReadOptions& options) {
+  if (!options.columns && detail::is_zip_file(path)) return read_zip(path, options);
   ReadReport local;
   ReadReport& report = options.report != nullptr ? *options.report : local;
   report = ReadReport{};
@@ -174,8 +250,9 @@ Trace read_recording(const std::string& path, const ReadOptions& options) {
     case RecordingFormat::unknown:
       throw InputError(path, 0,
                        "not a recording walkcompass can read (a walkcompass trace directory, a "
-                       "phyphox or Sensor Logger export folder (unzipped), an Inria benchmark "
-                       "folder, or a Microsoft ILC or IPIN log file; see docs/formats.md)");
+                       "phyphox or Sensor Logger export folder or zip, an Inria benchmark "
+                       "folder, or a Microsoft ILC or IPIN log file; see docs/formats.md)" +
+                           columns_hint(path));
   }
   if (trace.accelerometer.empty()) throw InputError(path, 0, "no accelerometer samples");
   if (const std::string side = sidecar_meta_path(path); is_file(side)) {

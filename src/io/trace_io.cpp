@@ -2,6 +2,7 @@
 #include "walkcompass/io/trace_io.hpp"
 
 #include <algorithm>
+#include <cstdio>
 #include <filesystem>
 #include <functional>
 #include <optional>
@@ -13,7 +14,10 @@
 #include <utility>
 
 #include "csv.hpp"
+#include "walkcompass/io/input_error.hpp"
+#include "walkcompass/io/output_file.hpp"
 #include "sensor_check.hpp"
+#include "walkcompass/geomag/wmm2025.hpp"
 
 namespace walkcompass::io {
 
@@ -157,7 +161,17 @@ TraceMeta parse_meta(const std::string& path) {
     if (!it->is_boolean()) throw bad("magnetic_disturbance", "true, false or null");
     m.magnetic_disturbance = it->get<bool>();
   }
+  // The site policy (docs/bad-input.md, "Site"): impossible values are refused naming the field.
+  const auto check_range = [&path](const char* key, const std::optional<double>& v, double lo,
+                                   double hi, const char* want) {
+    if (!v || (*v >= lo && *v <= hi)) return;
+    char value[32];
+    std::snprintf(value, sizeof value, "%g", *v);
+    throw InputError(path, 0, std::string("field '") + key + "' is " + value + ": must be " + want);
+  };
   get_number(j, "date", m.date_year);
+  check_range("date", m.date_year, kSiteYearMin, kSiteYearMax,
+              "a decimal year between 1900 and 2100 (e.g. 2025.5)");
   if (const auto it = j.find("location"); it != j.end() && !it->is_null()) {
     if (!it->is_object()) throw bad("location", "an object {\"lat\", \"lon\", \"alt_m\"}");
     std::optional<double> lat;
@@ -167,6 +181,10 @@ TraceMeta parse_meta(const std::string& path) {
     get_number(*it, "lon", lon);
     get_number(*it, "alt_m", alt);
     if (!lat || !lon) throw bad("location", "an object with numbers \"lat\" and \"lon\"");
+    check_range("location.lat", lat, -90.0, 90.0, "degrees north, -90 to 90");
+    check_range("location.lon", lon, -180.0, 360.0, "degrees east, -180 to 360");
+    check_range("location.alt_m", alt, kSiteAltMinM, kSiteAltMaxM,
+                "metres above the WGS-84 ellipsoid, -1000 to 850000 (the magnetic model's range)");
     m.location = GeoLocation{*lat, *lon, alt.value_or(0.0)};
   }
   return m;
@@ -178,12 +196,10 @@ TraceMeta parse_meta(const std::string& path) {
 /// resolution, and files stay small).
 constexpr int kValueDigits = 10;
 
-void write_file(const std::string& path, const std::string& content) {
-  std::ofstream f(path, std::ios::binary | std::ios::trunc);
-  if (!f) throw std::runtime_error("cannot write " + path);
-  f.write(content.data(), static_cast<std::streamsize>(content.size()));
-  f.close();
-  if (!f) throw std::runtime_error("error writing " + path);
+// Every file of a trace goes to its temporary file first; the set renames them all at the end
+// (a failed write leaves the directory as it was).
+void write_file(OutputSet& set, const std::string& path, const std::string& content) {
+  set.add(path).write(content.data(), static_cast<std::streamsize>(content.size()));
 }
 
 void remove_stale(const std::string& path) {
@@ -191,7 +207,7 @@ void remove_stale(const std::string& path) {
   fs::remove(path, ec);
 }
 
-void write_sensor(const std::string& path, const std::vector<SensorSample>& samples) {
+void write_sensor(OutputSet& set, const std::string& path, const std::vector<SensorSample>& samples) {
   std::string s;
   s.reserve(samples.size() * 48 + 16);
   s += "t,x,y,z\n";
@@ -203,10 +219,10 @@ void write_sensor(const std::string& path, const std::vector<SensorSample>& samp
     }
     s += '\n';
   }
-  write_file(path, s);
+  write_file(set, path, s);
 }
 
-void write_truth(const std::string& path, const std::vector<TruthRow>& rows) {
+void write_truth(OutputSet& set, const std::string& path, const std::vector<TruthRow>& rows) {
   const bool dev = std::any_of(rows.begin(), rows.end(),
                                [](const TruthRow& r) { return r.device_heading_deg.has_value(); });
   const bool local =
@@ -232,16 +248,16 @@ void write_truth(const std::string& path, const std::vector<TruthRow>& rows) {
     }
     s += '\n';
   }
-  write_file(path, s);
+  write_file(set, path, s);
 }
 
-void write_steps(const std::string& path, const std::vector<double>& steps) {
+void write_steps(OutputSet& set, const std::string& path, const std::vector<double>& steps) {
   std::string s = "t\n";
   for (const double t : steps) {
     detail::append_fixed(s, t, 6);
     s += '\n';
   }
-  write_file(path, s);
+  write_file(set, path, s);
 }
 
 nlohmann::json meta_to_json(const TraceMeta& m) {
@@ -421,30 +437,33 @@ std::vector<std::string> find_traces(const std::string& root) {
 void write_trace(const Trace& trace, const std::string& dir) {
   std::error_code ec;
   fs::create_directories(dir, ec);
-  if (ec) throw std::runtime_error("cannot create directory " + dir + ": " + ec.message());
-  write_sensor(join_path(dir, "accelerometer.csv"), trace.accelerometer);
-  // An absent file means "no such sensor"; remove a stale one from an earlier write.
+  if (ec) throw OutputError(dir, "cannot create directory: " + ec.message());
+  OutputSet set;
+  std::vector<std::string> stale;  // an absent file means "no such sensor": removed at the end
+  write_sensor(set, join_path(dir, "accelerometer.csv"), trace.accelerometer);
   if (!trace.gyroscope.empty()) {
-    write_sensor(join_path(dir, "gyroscope.csv"), trace.gyroscope);
+    write_sensor(set, join_path(dir, "gyroscope.csv"), trace.gyroscope);
   } else {
-    remove_stale(join_path(dir, "gyroscope.csv"));
+    stale.push_back(join_path(dir, "gyroscope.csv"));
   }
   if (!trace.magnetometer.empty()) {
-    write_sensor(join_path(dir, "magnetometer.csv"), trace.magnetometer);
+    write_sensor(set, join_path(dir, "magnetometer.csv"), trace.magnetometer);
   } else {
-    remove_stale(join_path(dir, "magnetometer.csv"));
+    stale.push_back(join_path(dir, "magnetometer.csv"));
   }
   if (trace.has_truth) {
-    write_truth(join_path(dir, "truth.csv"), trace.truth);
+    write_truth(set, join_path(dir, "truth.csv"), trace.truth);
   } else {
-    remove_stale(join_path(dir, "truth.csv"));
+    stale.push_back(join_path(dir, "truth.csv"));
   }
   if (trace.has_steps) {
-    write_steps(join_path(dir, "steps.csv"), trace.steps);
+    write_steps(set, join_path(dir, "steps.csv"), trace.steps);
   } else {
-    remove_stale(join_path(dir, "steps.csv"));
+    stale.push_back(join_path(dir, "steps.csv"));
   }
-  write_file(join_path(dir, "meta.json"), meta_to_json(trace.meta).dump(2) + "\n");
+  write_file(set, join_path(dir, "meta.json"), meta_to_json(trace.meta).dump(2) + "\n");
+  set.commit();
+  for (const auto& p : stale) remove_stale(p);
 }
 
 void write_step_header(std::ostream& out) {
@@ -485,6 +504,17 @@ void write_step_row(std::ostream& out, const StepEvent& e) {
   if (e.local_sigma_deg) detail::append_fixed(s, *e.local_sigma_deg, 2);
   s += '\n';
   out.write(s.data(), static_cast<std::streamsize>(s.size()));
+}
+
+std::optional<std::string> site_date_warning(double year) {
+  const geomag::MagneticModel& model = geomag::wmm2025();
+  if (model.valid_at(year)) return std::nullopt;
+  char buf[256];
+  std::snprintf(buf, sizeof buf,
+                "date %.3f is outside the validity of %s (%.1f to %.1f): its secular variation is "
+                "extrapolated, the declination may be off by a degree or more",
+                year, model.name().c_str(), model.valid_from_year(), model.valid_until_year());
+  return std::string(buf);
 }
 
 }  // namespace walkcompass::io

@@ -461,6 +461,49 @@ TEST(Meta, WrongTypes) {
   }
 }
 
+// The site policy (docs/bad-input.md, "Site"): impossible values are refused naming meta.json
+// and the field, so that no NaN reaches an output; the edges are accepted.
+TEST(Meta, ImpossibleSiteValuesAreRefusedNamingTheField) {
+  TempDir d;
+  d.write("accelerometer.csv", kAcc);
+  const std::pair<const char*, const char*> cases[] = {
+      {R"({"date": 1e308})", "field 'date' is 1e+308: must be a decimal year between 1900"},
+      {R"({"date": -1e308})", "field 'date' is -1e+308"},
+      {R"({"date": 1899.9})", "field 'date' is 1899.9"},
+      {R"({"location": {"lat": 999, "lon": 5}})", "field 'location.lat' is 999: must be degrees north"},
+      {R"({"location": {"lat": 45, "lon": 999}})", "field 'location.lon' is 999: must be degrees east"},
+      {R"({"location": {"lat": 45, "lon": 5, "alt_m": 1e9}})", "field 'location.alt_m' is 1e+09"},
+      {R"({"location": {"lat": 45, "lon": 5, "alt_m": -5000}})", "field 'location.alt_m' is -5000"},
+  };
+  for (const auto& [json, needle] : cases) {
+    d.write("meta.json", json);
+    try {
+      (void)io::read_meta(d.str());
+      ADD_FAILURE() << "no throw for " << json;
+    } catch (const InputError& e) {
+      EXPECT_EQ(e.file(), d.file("meta.json"));
+      EXPECT_NE(std::string(e.what()).find(needle), std::string::npos) << e.what();
+    }
+  }
+  d.write("meta.json", R"({"date": 2100, "location": {"lat": -90, "lon": 360, "alt_m": 850000}})");
+  const TraceMeta m = io::read_meta(d.str());
+  ASSERT_TRUE(m.date_year && m.location);
+  EXPECT_EQ(*m.date_year, 2100.0);
+  EXPECT_EQ(m.location->lat_deg, -90.0);
+}
+
+// A date outside the magnetic model's span is used with a warning that says so; inside, none.
+TEST(Meta, DatesOutsideTheModelGetOneWarning) {
+  EXPECT_FALSE(io::site_date_warning(2026.5).has_value());
+  EXPECT_FALSE(io::site_date_warning(2025.0).has_value());
+  const auto w = io::site_date_warning(2019.5);
+  ASSERT_TRUE(w.has_value());
+  EXPECT_NE(w->find("date 2019.500 is outside the validity of WMM-2025 (2025.0 to 2030.0)"),
+            std::string::npos)
+      << *w;
+  EXPECT_TRUE(io::site_date_warning(2031.0).has_value());
+}
+
 // ---- read_trace: errors ---------------------------------------------------------------------
 
 TEST(ReadTraceErrors, MissingDirectory) {

@@ -11,6 +11,7 @@
 #include <iostream>
 #include <memory>
 #include <mutex>
+#include <optional>
 #include <set>
 #include <sstream>
 #include <string>
@@ -21,6 +22,7 @@
 #include "parallel.hpp"
 #include "run_trace.hpp"
 #include "walkcompass/io/input_error.hpp"
+#include "walkcompass/io/output_file.hpp"
 #include "walkcompass/io/recording.hpp"
 #include "walkcompass/io/trace_io.hpp"
 
@@ -78,8 +80,10 @@ void collect(const std::string& input, const std::string& outdir, bool with_colu
   }
   const io::RecordingFormat format = io::detect_format(input);
   // With --columns every file named on the command line is a CSV of that layout.
+  // A zipped export is a file whatever its format.
   if ((with_columns && fs::is_regular_file(root, ec)) ||
-      (format != io::RecordingFormat::unknown && format != io::RecordingFormat::walkcompass)) {
+      (format != io::RecordingFormat::unknown &&
+       (format != io::RecordingFormat::walkcompass || fs::is_regular_file(root, ec)))) {
     // A file's output is named after its stem (walk.txt -> walk.csv).
     add(input, fs::is_regular_file(root, ec) ? root.stem().string() : name_of(root));
     return;
@@ -150,29 +154,24 @@ class Progress {
 
 void run_job(Job& j, const EstimatorOptions& est, bool strict, const io::ColumnMap* columns) {
   const auto start = std::chrono::steady_clock::now();
-  // Written next to its final name and renamed when complete: a failed trace leaves no output.
-  const std::string part = j.output + ".part";
+  // Written next to its final name and renamed when complete: a failed trace leaves an earlier
+  // output as it was.
   try {
     std::error_code ec;
     fs::create_directories(fs::path(j.output).parent_path(), ec);
-    std::ofstream file;
+    std::optional<io::OutputFile> file;
     auto open_output = [&]() -> std::ostream& {
-      file.open(part);
-      if (!file) throw std::runtime_error("cannot write " + part);
-      return file;
+      file.emplace(j.output);
+      return file->stream();
     };
     io::InputSummary input;
     j.summary = run_trace(j.path, est, open_output, nullptr, strict, &input,
                           fs::is_regular_file(j.path) ? columns : nullptr);
     j.rejected_rows = input.rejected();
-    file.close();
-    if (!file) throw std::runtime_error("write failed: " + part);
-    fs::rename(part, j.output);
+    if (file) file->commit();
     j.ok = true;
   } catch (const std::exception& e) {
     j.error = e.what();
-    std::error_code ec;
-    fs::remove(part, ec);
   }
   j.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
 }
@@ -212,6 +211,9 @@ void run_batch(const BatchOptions& o) {
   std::vector<Job> jobs;
   const auto columns = column_map(o.columns);  // a bad map: InputError before any job
   for (const auto& in : o.inputs) collect(in, o.output_dir, columns.has_value(), jobs);
+  // An output that would replace one of the inputs: refused before anything is read.
+  for (const auto& j : jobs)
+    if (j.error.empty()) io::check_output_not_input(j.output, o.inputs, io::kStepCsvHeader);
   // Two recordings must not write the same file.
   std::set<std::string> outputs;
   for (auto& j : jobs)

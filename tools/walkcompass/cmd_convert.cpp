@@ -8,6 +8,7 @@
 #include "commands.hpp"
 #include "options.hpp"
 #include "walkcompass/io/input_error.hpp"
+#include "walkcompass/io/output_file.hpp"
 #include "walkcompass/io/recording.hpp"
 #include "walkcompass/io/trace_io.hpp"
 
@@ -23,7 +24,9 @@ void register_convert(CLI::App& app) {
       "meta.json's notes gain what was converted (the source, its format, clock and\n"
       "conversions); a walkcompass meta.json beside the recording (FILE.meta.json,\n"
       "DIR/meta.json) gives what the format does not say (placement, site, date).\n"
-      "Files of DIR that a trace has (accelerometer.csv, ..., meta.json) are overwritten.");
+      "Files of DIR that a trace has (accelerometer.csv, ..., meta.json) are replaced, each\n"
+      "written beside its target and all renamed once every one is complete: a failed or\n"
+      "interrupted convert leaves DIR as it was. DIR must not be the recording.");
   struct Args {
     std::string path;
     std::string output;
@@ -46,9 +49,15 @@ void register_convert(CLI::App& app) {
     opt.strict = args->strict;
     opt.columns = column_map(args->columns);
     namespace fs = std::filesystem;
+    // Refused before anything is read: a trace directory that is the recording, or a file of
+    // it that the recording is (e.g. its meta.json).
     std::error_code ec;
     if (fs::exists(args->output, ec) && fs::equivalent(args->path, args->output, ec))
       throw InputError(args->output, 0, "is the recording itself: write the trace elsewhere");
+    io::check_output_not_input(args->output, {args->path}, "");
+    for (const char* name : {"accelerometer.csv", "gyroscope.csv", "magnetometer.csv", "truth.csv",
+                             "steps.csv", "meta.json"})
+      io::check_output_not_input((fs::path(args->output) / name).string(), {args->path}, "");
     Trace trace = io::read_recording(args->path, opt);
     // Provenance, kept with the trace.
     std::string from = "walkcompass convert from " + std::string(io::to_string(report.format)) +

@@ -19,6 +19,7 @@
 #include "walkcompass/eval/evaluate.hpp"
 #include "walkcompass/global/batch.hpp"
 #include "walkcompass/io/input_error.hpp"
+#include "walkcompass/io/output_file.hpp"
 #include "walkcompass/io/recording.hpp"
 #include "walkcompass/io/trace_io.hpp"
 
@@ -254,10 +255,9 @@ void run_eval(const EvalOptions& o) {
   out.flush();
 
   if (!o.json.empty()) {
-    std::ofstream f(o.json);
-    if (!f) throw InputError(o.json, 0, "cannot open for writing");
-    eval::write_json(f, report, !o.no_events_in_json);
-    if (!f) throw InputError(o.json, 0, "write failed");
+    io::OutputFile f(o.json);  // renamed over o.json once complete (OutputError naming it)
+    eval::write_json(f.stream(), report, !o.no_events_in_json);
+    f.commit();
   }
 
   const double secs =

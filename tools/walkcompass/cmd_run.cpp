@@ -1,11 +1,13 @@
 // walkcompass run TRACE [-o FILE]: the walking direction at every heel strike, as CSV.
-#include <fstream>
 #include <iostream>
 #include <memory>
+#include <optional>
 
 #include "commands.hpp"
 #include "options.hpp"
 #include "run_trace.hpp"
+#include "walkcompass/io/output_file.hpp"
+#include "walkcompass/io/trace_io.hpp"
 
 namespace walkcompass::cli {
 
@@ -60,19 +62,30 @@ void register_run(CLI::App& app) {
       "resets the estimator (said on stderr with its time; flag 4 on the next step). Without a\n"
       "gyroscope the estimate is degraded (flag 2); without a magnetometer heading_deg is empty.\n"
       "A phone that never walks gives the header only and 'no steps found' on stderr (exit 0).\n"
-      "Exit codes: 0 done, 2 bad input (missing or empty file, bad header, --strict rejection).");
+      "-o FILE is written beside FILE and renamed over it when complete: a failed, rejected\n"
+      "(--strict) or interrupted run leaves an earlier FILE as it was. An output that is one of\n"
+      "the recording's files is refused before anything is read.\n"
+      "Exit codes: 0 done, 1 the output could not be written (named), 2 bad input (missing or\n"
+      "empty file, bad header, --strict rejection, an output that is an input).");
   cmd->callback([args] {
-    std::ofstream file;
+    // Refused before anything is read: an output that would replace one of the inputs.
+    io::check_output_not_input(args->output, {args->trace}, io::kStepCsvHeader);
+    std::optional<io::OutputFile> file;  // -o FILE: renamed over FILE once complete
     auto open_output = [&]() -> std::ostream& {
       if (args->output == "-") return std::cout;
-      file.open(args->output);
-      if (!file) throw std::runtime_error("cannot write " + args->output);
-      return file;
+      file.emplace(args->output);
+      return file->stream();
     };
     io::InputSummary summary;
     const auto columns = column_map(args->columns);
     const RunSummary sum = run_trace(args->trace, args->est, open_output, &std::cerr, args->strict,
                                      &summary, columns ? &*columns : nullptr);
+    if (file) {
+      file->commit();
+    } else {
+      std::cout.flush();
+      if (!std::cout) throw io::OutputError("standard output", "write failed");
+    }
     const std::size_t* counts = sum.samples;
     const std::size_t steps = sum.steps, with_estimate = sum.with_estimate;
     print_input_summary("walkcompass: ", args->trace, summary);

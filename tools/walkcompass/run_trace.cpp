@@ -1,14 +1,24 @@
 #include "run_trace.hpp"
 
 #include <algorithm>
+#include <filesystem>
+#include <optional>
+#include <system_error>
 #include <vector>
 
 #include "walkcompass/estimator.hpp"
+#include "walkcompass/geomag/decimal_year.hpp"
 #include "walkcompass/global/batch.hpp"
+#include "walkcompass/io/input_error.hpp"
 #include "walkcompass/io/recording.hpp"
 #include "walkcompass/io/trace_io.hpp"
 
 namespace walkcompass::cli {
+
+namespace {
+/// Gap resets reported one by one on stderr; beyond, only counted (bounded output).
+constexpr std::size_t kGapMessages = 10;
+}  // namespace
 
 RunSummary run_trace(const std::string& path, const EstimatorOptions& options,
                      const std::function<std::ostream&()>& open_output, std::ostream* log,
@@ -16,7 +26,8 @@ RunSummary run_trace(const std::string& path, const EstimatorOptions& options,
   // A native trace directory is streamed (memory independent of its length); other formats
   // are read whole by their reader, converted, then run the same way. --smooth needs the whole
   // recording (north is smoothed backward too): read whole, events collected, then written.
-  const bool native = !options.smooth && !columns &&
+  std::error_code ec;
+  const bool native = !options.smooth && !columns && std::filesystem::is_directory(path, ec) &&
                       io::detect_format(path) == io::RecordingFormat::walkcompass;
   io::ReadReport report;
   io::InputSummary local_summary;
@@ -39,7 +50,35 @@ RunSummary run_trace(const std::string& path, const EstimatorOptions& options,
       for (const auto& ig : report.ignored) *log << "walkcompass:   not used: " << ig << '\n';
     }
   }
-  const EstimatorSettings settings = make_settings(options, trace.meta, /*quiet=*/log == nullptr);
+  // The site policy (docs/bad-input.md, "Site"): --date as meta.json's date; a date the
+  // magnetic model does not cover is used with one warning.
+  std::optional<double> year = trace.meta.date_year;
+  if (!options.date.empty()) {
+    year = geomag::parse_decimal_year(options.date);
+    if (year && !(*year >= io::kSiteYearMin && *year <= io::kSiteYearMax))
+      throw InputError("--date", 0, "'" + options.date + "' is not a date between 1900 and 2100");
+  }
+  if (options.alt_km && !(*options.alt_km * 1e3 >= io::kSiteAltMinM &&
+                          *options.alt_km * 1e3 <= io::kSiteAltMaxM))
+    throw InputError("--alt-km", 0, "height outside -1..850 km (the magnetic model's range)");
+  const bool have_site = trace.meta.location || (options.lat_deg && options.lon_deg);
+  if (log && year && have_site)
+    if (const auto warning = io::site_date_warning(*year))
+      *log << "walkcompass: warning: " << path << ": " << *warning << '\n';
+  const EstimatorSettings settings = make_settings(options, trace.meta, /*quiet=*/true);
+  if (log && !settings.global.have_declination) {
+    // Exactly what is missing, and what supplies it.
+    const char* missing =
+        !have_site && !year
+            ? "no site location and no date of the recording (meta.json \"location\" and "
+              "\"date\", or --lat --lon --date)"
+        : !have_site
+            ? "no site location (meta.json \"location\", --lat --lon, or the export's "
+              "Location.csv: switch on the app's location sensor)"
+            : "no date of the recording (meta.json \"date\" or --date)";
+    *log << "walkcompass: " << path << ": " << missing
+         << ": headings are relative to MAGNETIC north\n";
+  }
   Estimator est(settings);
   RunSummary sum;
   std::ostream& out = open_output();
@@ -66,7 +105,8 @@ RunSummary run_trace(const std::string& path, const EstimatorOptions& options,
     est.push(s);
     if (est.gap_resets() != sum.gap_resets) {
       sum.gap_resets = est.gap_resets();
-      if (log)
+      // stderr stays bounded: the first kGapMessages resets, then only their count.
+      if (log && sum.gap_resets <= kGapMessages)
         *log << "walkcompass: " << path << ": " << to_string(s.kind) << " gap of "
              << est.last_gap_length() << " s before t = " << est.last_gap_t()
              << " s: estimator state reset\n";
@@ -84,6 +124,9 @@ RunSummary run_trace(const std::string& path, const EstimatorOptions& options,
   }
   est.finish();
   drain();
+  if (log && est.gap_resets() > kGapMessages)
+    *log << "walkcompass: " << path << ": " << est.gap_resets() - kGapMessages
+         << " more estimator reset(s) by a sensor gap (not listed)\n";
   if (options.smooth) {
     attach_headings(kept, smoothed_headings_for(trace, kept, settings.global, settings.attitude));
     for (const auto& k : kept) io::write_step_row(out, k);

@@ -56,9 +56,12 @@ struct InputSummary {
   void clear();
 };
 
+/// print_summary lists at most this many warnings, then how many more there are.
+inline constexpr std::size_t kWarningsShown = 20;
 /// Writes the summary, every line starting with `prefix` (e.g. "walkcompass: "): one line per
 /// stream with rows, "NAME: read R, used U, rejected X" and, for a stream with rejections, one line per
-/// reason with its count, first line numbers and first message; then the warnings.
+/// reason with its count, first line numbers and first message; then the warnings (the first
+/// kWarningsShown, then their count).
 void print_summary(std::ostream& out, const InputSummary& summary, std::string_view prefix);
 
 }  // namespace walkcompass::io

@@ -4,6 +4,7 @@
 
 #include <functional>
 #include <iosfwd>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -44,6 +45,18 @@ StreamCounts stream_samples(const std::string& dir,
 /// Reads a meta.json file (any name; format of trace-format.md). Throws InputError when it
 /// cannot be read or is malformed.
 [[nodiscard]] TraceMeta read_meta_file(const std::string& path);
+
+/// The site policy (docs/bad-input.md, "Site"), for meta.json, the readers and the CLI: a date
+/// is a decimal year in kSiteYearMin..kSiteYearMax, an altitude in kSiteAltMinM..kSiteAltMaxM
+/// (the World Magnetic Model's range, -1 km to 850 km); anything else (or not finite) is
+/// refused naming the field and the file.
+inline constexpr double kSiteYearMin = 1900.0;
+inline constexpr double kSiteYearMax = 2100.0;
+inline constexpr double kSiteAltMinM = -1000.0;   ///< m
+inline constexpr double kSiteAltMaxM = 850000.0;  ///< m
+/// A date in that span but outside the magnetic model's (WMM2025: 2025.0 to 2030.0) is used with
+/// one warning: its text, or nullopt when the model covers `year`.
+[[nodiscard]] std::optional<std::string> site_date_warning(double year);
 
 /// True when `dir` looks like a trace directory (has accelerometer.csv).
 [[nodiscard]] bool is_trace_dir(const std::string& dir);

@@ -96,6 +96,10 @@ void split(std::string_view line, char delim, std::vector<std::string_view>& out
   out.clear();
   std::size_t start = 0;
   while (true) {
+    if (out.size() == detail::CsvReader::kMaxColumns) {  // memory bounded: the rest unsplit
+      out.push_back(trim(line.substr(start)));
+      return;
+    }
     const std::size_t d = line.find(delim, start);
     if (d == std::string_view::npos) {
       out.push_back(trim(line.substr(start)));
@@ -122,6 +126,11 @@ detail::CsvReader open_csv(const std::string& path, std::vector<std::string>& co
                            char delim) {
   if (!is_file(path)) throw InputError(path, 0, "cannot open file");
   std::string head = first_line(path);
+  if (const auto n = static_cast<std::size_t>(std::count(head.begin(), head.end(), delim)) + 1;
+      n > detail::CsvReader::kMaxColumns)
+    throw InputError(path, 1, "header: " + std::to_string(n) + " columns (more than " +
+                                  std::to_string(detail::CsvReader::kMaxColumns) +
+                                  "): not a CSV recording");
   std::vector<std::string_view> f;
   split(head, delim, f);
   std::vector<std::string> raw;

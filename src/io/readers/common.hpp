@@ -51,7 +51,8 @@ struct RowPolicy {
   bool strict = false;
 };
 
-/// Splits on `delim` (fields kept verbatim, blanks around them trimmed).
+/// Splits on `delim` (fields kept verbatim, blanks around them trimmed). Memory stays bounded:
+/// beyond detail::CsvReader::kMaxColumns fields the rest of the line is one last field.
 void split(std::string_view line, char delim, std::vector<std::string_view>& out);
 /// Splits on runs of spaces and tabs (leading/trailing blanks ignored).
 void split_blanks(std::string_view line, std::vector<std::string_view>& out);

@@ -561,6 +561,106 @@ TEST(SensorLoggerReader, IosRoundTrip) {
   EXPECT_TRUE(has_note(rep, "gravity added back"));
 }
 
+// Location.csv gives the site (so headings are from true north, as with phyphox): the median of
+// the fixes within 50 m, its altitude; a bad row and a fix off the Earth are skipped and said.
+TEST(SensorLoggerReader, LocationCsvGivesTheSite) {
+  TempDir d;
+  const auto k = known_samples(400, 100.0);
+  write(d.file("Metadata.csv"), sl_metadata("android"));
+  write(d.file("TotalAcceleration.csv"), sl_axis(k, 0, 1.0, 0.0));
+  write(d.file("Magnetometer.csv"), sl_axis(k, 4, 1.0, 0.0));
+  write(d.file("Location.csv"),
+        "time,seconds_elapsed,bearingAccuracy,speedAccuracy,verticalAccuracy,horizontalAccuracy,"
+        "speed,bearing,altitude,longitude,latitude\n"
+        "1700000000123456789,0.1,0,0,3,5,1.2,90,210.5,5.80,45.20\n"
+        "1700000001123456789,1.1,0,0,3,4,1.2,90,211.5,5.81,45.21\n"
+        "1700000002123456789,2.1,0,0,3,3,1.2,90,212.5,5.82,45.22\n"
+        "1700000003123456789,3.1,0,0,3,120,1.2,90,900,9.00,50.00\n"
+        "1700000004123456789,4.1,0,0,3,5,1.2,90,abc,x,45.2\n"
+        "1700000005123456789,5.1,0,0,3,5,1.2,90,200,5.8,999\n");
+  ReadReport rep;
+  ReadOptions o;
+  o.report = &rep;
+  const Trace t = read_recording(d.str(), o);
+  ASSERT_TRUE(t.meta.location.has_value());
+  EXPECT_DOUBLE_EQ(t.meta.location->lat_deg, 45.21);
+  EXPECT_DOUBLE_EQ(t.meta.location->lon_deg, 5.81);
+  EXPECT_DOUBLE_EQ(t.meta.location->alt_m, 211.5);
+  ASSERT_TRUE(t.meta.date_year.has_value());
+  EXPECT_TRUE(has_note(rep, "Location.csv: 4 GPS fixes -> meta location"));
+  EXPECT_TRUE(has_note(rep, "2 rows not numbers or not on the Earth: skipped"));
+  for (const auto& ig : rep.ignored) EXPECT_EQ(ig.find("Location.csv"), std::string::npos) << ig;
+}
+
+// Without latitude/longitude columns Location.csv is listed as not used, and there is no site.
+TEST(SensorLoggerReader, LocationCsvWithoutCoordinatesIsNotUsed) {
+  TempDir d;
+  const auto k = known_samples(200, 100.0);
+  write(d.file("Metadata.csv"), sl_metadata("android"));
+  write(d.file("TotalAcceleration.csv"), sl_axis(k, 0, 1.0, 0.0));
+  write(d.file("Location.csv"), "time,seconds_elapsed,speed\n1700000000123456789,0.1,1.2\n");
+  ReadReport rep;
+  ReadOptions o;
+  o.report = &rep;
+  const Trace t = read_recording(d.str(), o);
+  EXPECT_FALSE(t.meta.location.has_value());
+  bool listed = false;
+  for (const auto& ig : rep.ignored) listed = listed || ig.find("Location.csv: no latitude") == 0;
+  EXPECT_TRUE(listed);
+}
+
+// Without Metadata.csv (and so without TotalAcceleration.csv, Android only) the platform is
+// decided from the data: gravity against the magnetic dip the model gives at Location.csv's
+// site. Both signs come back exact; without a site it is refused naming meta.json's "os".
+std::string sl_location() {
+  return "time,seconds_elapsed,horizontalAccuracy,altitude,longitude,latitude\n"
+         "1700000000123456789,0.1,5,200,5.81,45.21\n";
+}
+
+TEST(SensorLoggerReader, PlatformWithoutMetadataIsDecidedFromTheData) {
+  for (const double sign : {1.0, -1.0}) {
+    TempDir d;
+    const auto k = known_samples(400, 100.0);
+    write(d.file("Accelerometer.csv"), sl_axis(k, 1, sign, 0.0));
+    write(d.file("Gravity.csv"), sl_axis(k, 2, sign, 0.0));
+    write(d.file("Gyroscope.csv"), sl_axis(k, 3, 1.0, 0.0));
+    write(d.file("Magnetometer.csv"), sl_axis(k, 4, 1.0, 0.0));
+    write(d.file("Location.csv"), sl_location());
+    ReadReport rep;
+    ReadOptions o;
+    o.report = &rep;
+    const Trace t = read_recording(d.str(), o);
+    expect_round_trip(t, k, 1e-9);
+    EXPECT_EQ(t.meta.os, sign > 0 ? "android" : "ios");
+    EXPECT_TRUE(has_note(rep, sign > 0 ? "platform: not stated (no Metadata.csv platform): android, decided from the data"
+                                       : "platform: not stated (no Metadata.csv platform): ios, decided from the data"));
+  }
+}
+
+TEST(SensorLoggerReader, PlatformNotDecidableIsRefusedNamingWhatToGive) {
+  TempDir d;
+  const auto k = known_samples(200, 100.0);
+  write(d.file("Accelerometer.csv"), sl_axis(k, 1, 1.0, 0.0));
+  write(d.file("Gravity.csv"), sl_axis(k, 2, 1.0, 0.0));
+  write(d.file("Magnetometer.csv"), sl_axis(k, 4, 1.0, 0.0));
+  try {
+    (void)read_recording(d.str());
+    FAIL() << "no error";
+  } catch (const InputError& e) {
+    EXPECT_NE(std::string(e.what()).find("platform not stated (no Metadata.csv) and no Location.csv"),
+              std::string::npos) << e.what();
+    EXPECT_NE(std::string(e.what()).find("{\"os\": \"android\"}"), std::string::npos) << e.what();
+  }
+  // meta.json in the folder gives it.
+  write(d.file("meta.json"), "{\"os\": \"android\"}");
+  ReadReport rep;
+  ReadOptions o;
+  o.report = &rep;
+  const Trace t = read_recording(d.str(), o);
+  EXPECT_EQ(t.meta.os, "android");
+  EXPECT_TRUE(has_note(rep, "platform: android, from"));
+}
+
 TEST(SensorLoggerReader, IosGravityAtOtherTimesIsInterpolated) {
   TempDir d;
   const auto k = known_samples(400, 100.0);

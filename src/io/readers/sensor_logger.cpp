@@ -1,5 +1,7 @@
 // walkcompass — Sensor Logger exports (Android and iOS; docs/formats.md).
 #include <algorithm>
+#include <cmath>
+#include <cstdio>
 #include <cstdint>
 #include <filesystem>
 #include <map>
@@ -7,6 +9,8 @@
 #include <string>
 
 #include "common.hpp"
+#include "walkcompass/geomag/wmm2025.hpp"
+#include "walkcompass/io/trace_io.hpp"
 
 namespace walkcompass::io::readers {
 
@@ -109,6 +113,131 @@ std::map<std::string, std::string> read_metadata(const std::string& path) {
   return out;
 }
 
+/// Location.csv (time, ..., altitude, longitude, latitude, horizontalAccuracy...; columns found by
+/// name): the site for the magnetic model, so that headings are from true north as with
+/// phyphox's Location.csv. The median of the fixes with a horizontal accuracy of 50 m or better
+/// (all fixes when none is); rows that are not numbers or not on the Earth are skipped.
+void read_location(const std::string& path, Trace& trace, ReadReport& report) {
+  std::vector<std::string> cols;
+  detail::CsvReader r = open_csv(path, cols);
+  std::optional<std::size_t> ilat, ilon, ialt, iacc;
+  for (std::size_t i = 0; i < cols.size(); ++i) {
+    const std::string c = lower(cols[i]);
+    if (c == "latitude") ilat = i;
+    if (c == "longitude") ilon = i;
+    if (c == "altitude") ialt = i;
+    if (c == "horizontalaccuracy") iacc = i;
+  }
+  if (!ilat || !ilon) {
+    report.ignored.push_back("Location.csv: no latitude/longitude columns: not used");
+    return;
+  }
+  std::vector<double> lat, lon, alt, lat_all, lon_all, alt_all;
+  std::size_t skipped = 0;
+  for (;;) {
+    try {
+      if (!r.next_row()) break;  // a row of the wrong length throws RowError: skipped
+      const double la = r.number(*ilat);
+      const double lo = r.number(*ilon);
+      if (!(la >= -90.0 && la <= 90.0 && lo >= -180.0 && lo <= 360.0)) {
+        ++skipped;
+        continue;
+      }
+      double al = 0.0;
+      if (ialt && !r.field_empty(*ialt)) al = r.number(*ialt);
+      if (!(al >= kSiteAltMinM && al <= kSiteAltMaxM)) al = 0.0;
+      lat_all.push_back(la);
+      lon_all.push_back(lo);
+      alt_all.push_back(al);
+      if (!iacc || r.field_empty(*iacc) || r.number(*iacc) <= 50.0) {
+        lat.push_back(la);
+        lon.push_back(lo);
+        alt.push_back(al);
+      }
+    } catch (const detail::RowError&) {
+      ++skipped;
+    }
+  }
+  report.files.push_back(path);
+  if (lat.empty()) {
+    lat = lat_all;
+    lon = lon_all;
+    alt = alt_all;
+  }
+  if (lat.empty()) {
+    report.ignored.push_back("Location.csv: no usable fix (" + std::to_string(skipped) +
+                             " rows not numbers or not on the Earth): not used");
+    return;
+  }
+  const auto median = [](std::vector<double> v) {
+    std::nth_element(v.begin(), v.begin() + static_cast<std::ptrdiff_t>(v.size() / 2), v.end());
+    return v[v.size() / 2];
+  };
+  trace.meta.location = GeoLocation{median(lat), median(lon), median(alt)};
+  report.notes.push_back(
+      "Location.csv: " + std::to_string(lat_all.size()) +
+      " GPS fixes -> meta location (median of fixes with horizontal accuracy <= 50 m, altitude "
+      "in m as recorded)" +
+      (skipped > 0 ? "; " + std::to_string(skipped) + " rows not numbers or not on the Earth: skipped"
+                   : std::string()) +
+      "; no truth is made from them");
+}
+
+/// The platform of an export that does not state it and has no TotalAcceleration.csv (Android
+/// only), decided from the data: Gravity.csv points up on Android and down on iOS, and the
+/// magnetic field dips below the horizon as the World Magnetic Model says at the site
+/// (Location.csv). Their angle tells which, where the dip is clear (beyond 20 degrees, model and
+/// data). Otherwise InputError naming what to give.
+std::string platform_from_data(const std::string& dir, const Axis& grav, const std::optional<Axis>& mag,
+                               const TraceMeta& meta, ReadReport& report) {
+  const std::string give =
+      ": give the platform in " + join(dir, "meta.json") +
+      " ({\"os\": \"android\"} or {\"os\": \"ios\"}), or keep the app's Metadata.csv with the "
+      "export (Android and iOS exports differ in the sign of acceleration: a wrong guess turns "
+      "every direction by 180 degrees)";
+  if (!mag || mag->ns.empty() || grav.ns.empty())
+    throw InputError(dir, 0, "platform not stated (no Metadata.csv) and no Magnetometer.csv to "
+                             "decide it from" + give);
+  if (!meta.location)
+    throw InputError(dir, 0, "platform not stated (no Metadata.csv) and no Location.csv to "
+                             "decide it from the magnetic dip" + give);
+  const double year = meta.date_year.value_or(2025.0);
+  const double dip_model =
+      geomag::wmm2025()
+          .field(meta.location->lat_deg, meta.location->lon_deg, meta.location->alt_m * 1e-3, year)
+          .inclination_deg;
+  // Per magnetometer sample, the gravity sample nearest in time (both in file order, sorted by
+  // time here): the angle of the field below the plane normal to gravity, Android's sign.
+  std::vector<std::size_t> gi(grav.ns.size());
+  for (std::size_t i = 0; i < gi.size(); ++i) gi[i] = i;
+  std::sort(gi.begin(), gi.end(), [&](std::size_t a, std::size_t b) { return grav.ns[a] < grav.ns[b]; });
+  std::vector<double> dips;
+  dips.reserve(mag->ns.size());
+  for (std::size_t i = 0; i < mag->ns.size(); ++i) {
+    const auto it = std::lower_bound(gi.begin(), gi.end(), mag->ns[i],
+                                     [&](std::size_t g, std::int64_t t) { return grav.ns[g] < t; });
+    const std::size_t g = it == gi.end() ? gi.back() : *it;
+    const double ng = grav.v[g].norm(), nm = mag->v[i].norm();
+    if (!(ng > 1.0 && nm > 1.0)) continue;
+    const double s = -grav.v[g].dot(mag->v[i]) / (ng * nm);  // sin(dip) if gravity points up
+    dips.push_back(std::asin(std::clamp(s, -1.0, 1.0)) * 180.0 / 3.14159265358979323846);
+  }
+  if (dips.empty()) throw InputError(dir, 0, "platform not stated (no Metadata.csv) and no usable "
+                                             "magnetometer sample to decide it from" + give);
+  std::nth_element(dips.begin(), dips.begin() + static_cast<std::ptrdiff_t>(dips.size() / 2), dips.end());
+  const double dip = dips[dips.size() / 2];
+  char text[200];
+  std::snprintf(text, sizeof text, "median dip %.1f deg with Android's gravity sign, the model's "
+                "%.1f deg at the site", dip, dip_model);
+  if (std::abs(dip_model) < 20.0 || std::abs(dip) < 20.0)
+    throw InputError(dir, 0, std::string("platform not stated (no Metadata.csv) and the magnetic "
+                                         "dip is too shallow to decide it (") + text + ")" + give);
+  const std::string platform = (dip > 0) == (dip_model > 0) ? "android" : "ios";
+  report.notes.push_back("platform: not stated (no Metadata.csv platform): " + platform +
+                         ", decided from the data (" + text + ")");
+  return platform;
+}
+
 }  // namespace
 
 Trace read_sensor_logger(const std::string& dir, ReadReport& report, const RowPolicy& rows) {
@@ -129,13 +258,20 @@ Trace read_sensor_logger(const std::string& dir, ReadReport& report, const RowPo
   const std::string grav_path = join(dir, "Gravity.csv");
   std::string platform = lower(get("platform"));
   if (platform != "android" && platform != "ios") {
-    platform = is_file(total_path) ? "android" : "ios";
-    report.notes.push_back("platform: not stated (no Metadata.csv platform): " +
-                           std::string(platform == "android"
-                                           ? "TotalAcceleration.csv present: assumed Android"
-                                           : "no TotalAcceleration.csv: assumed iOS"));
+    // Not stated by the app: a walkcompass meta.json in the folder may say it ("os").
+    if (const std::string side = join(dir, "meta.json"); is_file(side)) {
+      const std::string os = lower(read_meta_file(side).os);
+      if (os == "android" || os == "ios") {
+        platform = os;
+        report.notes.push_back("platform: " + os + ", from " + side + " (no Metadata.csv platform)");
+      }
+    }
   }
-  const bool ios = platform == "ios";
+  if (platform != "android" && platform != "ios" && is_file(total_path)) {
+    platform = "android";
+    report.notes.push_back("platform: not stated (no Metadata.csv platform): Android "
+                           "(TotalAcceleration.csv is an Android-only file)");
+  }
   bool standardised = false;
   for (const auto& [key, value] : meta) {
     if (key.find("standardis") != std::string::npos || key.find("standardiz") != std::string::npos) {
@@ -143,7 +279,6 @@ Trace read_sensor_logger(const std::string& dir, ReadReport& report, const RowPo
       standardised = v == "true" || v == "1" || v == "yes" || v == "on";
     }
   }
-  trace.meta.os = platform;
   trace.meta.device = get("device name");
   trace.meta.trace = fs::path(dir).filename().string();
   if (trace.meta.trace.empty()) trace.meta.trace = fs::path(dir).parent_path().filename().string();
@@ -171,6 +306,12 @@ Trace read_sensor_logger(const std::string& dir, ReadReport& report, const RowPo
     t0 = have_t0 ? std::min(t0, m) : m;
     have_t0 = true;
   }
+  if (t0 > 0) trace.meta.date_year = decimal_year(static_cast<double>(t0) * 1e-9);
+  if (const std::string loc = join(dir, "Location.csv"); is_file(loc)) read_location(loc, trace, report);
+  if (platform != "android" && platform != "ios")
+    platform = platform_from_data(dir, *grav, mag, trace.meta, report);
+  const bool ios = platform == "ios";
+  trace.meta.os = platform;
   // iOS without "Standardise Units & Frames": acceleration and gravity have the opposite sign.
   const double acc_sign = ios && !standardised ? -1.0 : 1.0;
   if (total) {
@@ -219,14 +360,14 @@ Trace read_sensor_logger(const std::string& dir, ReadReport& report, const RowPo
   sort_noting(trace.magnetometer, "magnetometer", report);
   report.clock = "time (ns since the Unix epoch) minus the first motion sample's (" +
                  std::to_string(t0) + " ns), in s";
-  if (t0 > 0) trace.meta.date_year = decimal_year(static_cast<double>(t0) * 1e-9);
   std::error_code ec;
   std::vector<std::string> others;
   for (const auto& e : fs::directory_iterator(dir, ec)) {
     const std::string n = e.path().filename().string();
     if (!e.is_regular_file() || e.path().extension() != ".csv") continue;
     if (n == "TotalAcceleration.csv" || n == "Accelerometer.csv" || n == "Gravity.csv" ||
-        n == "Gyroscope.csv" || n == "Magnetometer.csv" || n == "Metadata.csv")
+        n == "Gyroscope.csv" || n == "Magnetometer.csv" || n == "Metadata.csv" ||
+        (n == "Location.csv" && trace.meta.location))
       continue;
     others.push_back(n + ": not used");
   }

@@ -1,0 +1,178 @@
+#!/bin/sh
+# One case of the bad-input matrix for outputs and sites (docs/bad-input.md): usage
+# bad_input_case.sh WALKCOMPASS SAMPLE WORK CASE. Copies the committed sample trace SAMPLE to
+# WORK/CASE/trace, runs the command of CASE, and checks its exit code, its message (stderr),
+# that the recording's files are unchanged and, where the case has one, that an earlier output is
+# unchanged and no temporary file is left. Prints what it saw, then "case CASE passed" (exit 0)
+# or "case CASE FAILED: why" (exit 1). POSIX sh + cksum.
+set -u
+WC=$1
+SAMPLE=$2
+CASE=$4
+D=$3/$CASE
+T=$D/trace
+rm -rf "$D"
+mkdir -p "$D"
+cp -R "$SAMPLE" "$T"
+
+fail() { echo "case $CASE FAILED: $*"; exit 1; }
+sums() { (cd "$1" && find . -type f | LC_ALL=C sort | xargs cksum) 2>/dev/null; }
+BEFORE=$(sums "$T")
+# run_wc ARGS...: runs walkcompass, stderr in $ERR, exit code in $RC.
+run_wc() {
+  "$WC" "$@" > "$D/stdout" 2> "$D/stderr"
+  RC=$?
+  ERR=$(cat "$D/stderr")
+  echo "walkcompass $* -> exit $RC"
+  echo "$ERR" | tail -3
+}
+expect() {  # expect RC REGEX
+  [ "$RC" -eq "$1" ] || fail "exit $RC, expected $1"
+  echo "$ERR" | grep -Eq -- "$2" || fail "stderr lacks /$2/"
+}
+inputs_unchanged() { [ "$(sums "$T")" = "$BEFORE" ] || fail "the recording's files changed"; }
+no_temp_left() {  # no temporary output file in $1
+  left=$(find "$1" -name '.*.tmp.*' | head -1)
+  [ -z "$left" ] || fail "temporary file left: $left"
+}
+# earlier_result FILE: a good earlier output (run on the sample), its checksum in $GOOD.
+earlier_result() {
+  "$WC" run "$SAMPLE" -o "$1" 2>/dev/null || fail "the earlier run failed"
+  GOOD=$(cksum < "$1")
+}
+unchanged() { [ "$(cksum < "$1")" = "$GOOD" ] || fail "$1 changed"; }
+
+case $CASE in
+  run_onto_accelerometer)
+    run_wc run "$T" -o "$T/accelerometer.csv"
+    expect 2 "accelerometer.csv: is in the recording .* named like its file accelerometer.csv: write the output elsewhere" ;;
+  run_onto_meta)
+    run_wc run "$T" -o "$T/meta.json"
+    expect 2 "meta.json: is in the recording .*named like its file meta.json" ;;
+  run_onto_truth)
+    run_wc run "$T" -o "$T/truth.csv"
+    expect 2 "truth.csv: is in the recording .*named like its file truth.csv" ;;
+  run_onto_trace_dir)
+    run_wc run "$T" -o "$T"
+    expect 2 "is the recording.* itself" ;;
+  run_onto_other_file)  # an existing file in the recording that run did not write
+    echo "my notes" > "$T/notes.txt"; BEFORE=$(sums "$T")
+    run_wc run "$T" -o "$T/notes.txt"
+    expect 2 "notes.txt: exists inside the recording .* not an output of this command" ;;
+  run_onto_sidecar)  # the meta.json beside a one-file recording
+    cp "$T/accelerometer.csv" "$D/walk.csv"; echo '{"placement": "palm"}' > "$D/walk.csv.meta.json"
+    BEFORE_SIDE=$(cksum < "$D/walk.csv.meta.json")
+    run_wc run "$D/walk.csv" --columns t=t,ax=x,ay=y,az=z -o "$D/walk.csv.meta.json"
+    expect 2 "is the meta.json beside the recording"
+    [ "$(cksum < "$D/walk.csv.meta.json")" = "$BEFORE_SIDE" ] || fail "the sidecar changed" ;;
+  run_rerun_in_trace)  # an earlier output of run inside the recording may be replaced
+    run_wc run "$T" -o "$T/steps_out.csv"; expect 0 "heel strikes"
+    BEFORE=$(sums "$T")
+    run_wc run "$T" -o "$T/steps_out.csv"; expect 0 "heel strikes"
+    no_temp_left "$T" ;;
+  run_failed_keeps_earlier)
+    earlier_result "$D/out.csv"
+    run_wc run "$D/no_such_trace" -o "$D/out.csv"
+    expect 2 "no such"
+    unchanged "$D/out.csv"; no_temp_left "$D" ;;
+  run_strict_keeps_earlier)  # --strict stops mid-stream: the rows before are not left behind
+    earlier_result "$D/out.csv"
+    awk -F, 'BEGIN { OFS = "," } NR == 5000 { $3 = "NaN" } { print }' "$SAMPLE/accelerometer.csv" > "$T/accelerometer.csv"
+    BEFORE=$(sums "$T")
+    run_wc run "$T" --strict -o "$D/out.csv"
+    expect 2 "accelerometer.csv:5000: non-finite value 'NaN'"
+    unchanged "$D/out.csv"; no_temp_left "$D" ;;
+  run_full_disk)  # every write checked: a full device is an error naming it
+    [ -w /dev/full ] || { echo "no /dev/full: case $CASE passed (skipped)"; exit 0; }
+    run_wc run "$T" -o /dev/full
+    expect 1 "/dev/full: write failed" ;;
+  run_stdout_full)
+    [ -w /dev/full ] || { echo "no /dev/full: case $CASE passed (skipped)"; exit 0; }
+    "$WC" run "$T" > /dev/full 2> "$D/stderr"; RC=$?; ERR=$(cat "$D/stderr")
+    echo "walkcompass run > /dev/full -> exit $RC"
+    expect 1 "standard output: write failed" ;;
+  run_no_directory)
+    run_wc run "$T" -o "$D/no_dir/out.csv"
+    expect 1 "no_dir/out.csv: cannot write: No such file or directory" ;;
+  run_sigterm_removes_temp)  # killed mid-run: the temporary file goes, the earlier output stays
+    earlier_result "$D/out.csv"
+    # A long walk (the sample's rows 40 times over, time shifted) so the run is still going.
+    awk -F, 'BEGIN { OFS = "," } NR == 1 { h = $0; next } { t[NR] = $1; r[NR] = $0; n = NR }
+      END { print h; for (k = 0; k < 40; k++) for (i = 2; i <= n; i++) { split(r[i], f, ",")
+            printf "%.6f,%s,%s,%s\n", f[1] + k * 120, f[2], f[3], f[4] } }' \
+      "$SAMPLE/accelerometer.csv" > "$T/accelerometer.csv"
+    rm -f "$T/gyroscope.csv" "$T/magnetometer.csv" "$T/truth.csv"
+    BEFORE=$(sums "$T")
+    "$WC" run "$T" -o "$D/out.csv" 2> "$D/stderr" &
+    PID=$!
+    i=0
+    while [ $i -lt 600 ] && [ -z "$(find "$D" -maxdepth 1 -name '.out.csv.tmp.*')" ]; do
+      sleep 0.05; i=$((i + 1)); done
+    [ -n "$(find "$D" -maxdepth 1 -name '.out.csv.tmp.*')" ] || fail "no temporary file seen"
+    kill -TERM $PID; wait $PID; RC=$?
+    echo "walkcompass run killed by SIGTERM -> exit $RC"
+    [ "$RC" -ne 0 ] || fail "exit 0 after SIGTERM"
+    unchanged "$D/out.csv"; no_temp_left "$D" ;;
+  convert_onto_itself)
+    run_wc convert "$T" -o "$T"
+    expect 2 "is the recording.* itself" ;;
+  convert_strict_keeps_trace)  # a failed convert leaves an earlier trace directory as it was
+    "$WC" convert "$T" -o "$D/out" 2>/dev/null || fail "the earlier convert failed"
+    GOOD=$(sums "$D/out")
+    awk -F, 'BEGIN { OFS = "," } NR == 50 { $2 = "x" } { print }' "$SAMPLE/gyroscope.csv" > "$T/gyroscope.csv"
+    BEFORE=$(sums "$T")
+    run_wc convert "$T" --strict -o "$D/out"
+    expect 2 "gyroscope.csv:50: malformed number"
+    [ "$(sums "$D/out")" = "$GOOD" ] || fail "the earlier trace changed"; no_temp_left "$D/out" ;;
+  convert_full_disk_keeps_trace)  # a write that fails half-way leaves no truncated trace
+    "$WC" convert "$T" -o "$D/out" 2>/dev/null || fail "the earlier convert failed"
+    GOOD=$(sums "$D/out")
+    rm "$D/out/meta.json"; mkdir "$D/out/meta.json"; GOOD=$(sums "$D/out")
+    run_wc convert "$T" -o "$D/out"
+    expect 1 "out/meta.json: is a directory"
+    [ "$(sums "$D/out")" = "$GOOD" ] || fail "the earlier trace changed"; no_temp_left "$D/out" ;;
+  batch_onto_input)  # batch's outputs are checked against its inputs too
+    # A trace directory named "accelerometer": its output would be corpus/accelerometer.csv.
+    mkdir -p "$D/corpus"; mv "$T" "$D/corpus/accelerometer"; T=$D/corpus/accelerometer
+    run_wc batch "$D/corpus" -o "$D/corpus"
+    expect 2 "accelerometer.csv: is in the recording .*write the output elsewhere"
+    [ ! -e "$D/corpus/accelerometer.csv" ] || fail "an output was written" ;;
+  eval_json_full_disk)
+    [ -w /dev/full ] || { echo "no /dev/full: case $CASE passed (skipped)"; exit 0; }
+    run_wc eval "$T" --json /dev/full
+    expect 1 "/dev/full: write failed" ;;
+  zip_same_as_folder)  # a zipped export (zipped as its folder, or flat) reads as the folder
+    command -v python3 > /dev/null || { echo "no python3: case $CASE passed (skipped)"; exit 0; }
+    python3 -c 'import sys, os, zipfile
+src, dst, flat = sys.argv[1], sys.argv[2], sys.argv[3] == "1"
+with zipfile.ZipFile(dst, "w", zipfile.ZIP_DEFLATED) as z:
+    for n in sorted(os.listdir(src)):
+        z.write(os.path.join(src, n), n if flat else "walk/" + n)' "$T" "$D/folder.zip" 0
+    python3 -c 'import sys, zipfile
+zipfile.ZipFile(sys.argv[1], "w").write(sys.argv[2] + "/accelerometer.csv", "accelerometer.csv")' "$D/flat.zip" "$T"
+    "$WC" run "$T" > "$D/folder.csv" 2>/dev/null || fail "run on the folder failed"
+    run_wc run "$D/folder.zip" -o "$D/zip.csv"
+    expect 0 "heel strikes"
+    cmp "$D/folder.csv" "$D/zip.csv" || fail "the zip's steps differ from the folder's"
+    run_wc info "$D/flat.zip"
+    expect 0 "accelerometer"
+    [ -z "$(find "${TMPDIR:-/tmp}" -maxdepth 1 -name 'walkcompass-zip-*' -newer "$D/folder.zip" 2>/dev/null)" ] ||
+      fail "extracted files left in ${TMPDIR:-/tmp}" ;;
+  zip_entry_outside)  # an entry that climbs out of the archive is refused, nothing written there
+    command -v python3 > /dev/null || { echo "no python3: case $CASE passed (skipped)"; exit 0; }
+    python3 -c 'import sys, zipfile
+z = zipfile.ZipFile(sys.argv[1], "w")
+z.write(sys.argv[2] + "/accelerometer.csv", "accelerometer.csv")
+z.writestr("../escaped.csv", "t,x,y,z\n")
+z.close()' "$D/evil.zip" "$T"
+    run_wc run "$D/evil.zip"
+    expect 2 "evil.zip: zip entry '../escaped.csv' is outside the archive: refused"
+    [ ! -e "${TMPDIR:-/tmp}/escaped.csv" ] || fail "an entry was written outside" ;;
+  unknown_csv_points_to_columns)
+    printf 'time_ms,acc_x,acc_y,acc_z\n1,0,0,9.8\n' > "$D/walk.csv"
+    run_wc run "$D/walk.csv"
+    expect 2 "not a recording walkcompass can read.*--columns, .*e.g. --columns t=.*this file's columns: time_ms,acc_x,acc_y,acc_z" ;;
+  *) fail "unknown case" ;;
+esac
+inputs_unchanged
+echo "case $CASE passed"
