@@ -65,6 +65,8 @@ each_dir phyphox fuzz/seeds/phyphox/* "$shared"/phyphox/*
 for f in fuzz/seeds/phyphox_raw/*/"Raw Data.csv"; do single phyphox_raw "$f"; done
 for d in "$shared"/phyphox/*; do [[ -f $d/Accelerometer.csv ]] && single phyphox_raw "$d/Accelerometer.csv"; done
 each_dir sensor_logger fuzz/seeds/sensor_logger/*
+# Zipped exports (fuzz/fuzz_zip.cpp): the whole archive, never cut at a line.
+for f in fuzz/seeds/zip/*.zip; do [[ -f $f ]] && single zip "$f" 100000000; done
 for f in data/formats/ms-ilc/*.txt "$shared"/ms-ilc/*.txt; do [[ -f $f ]] && single ms_ilc "$f" 120; done
 for f in fuzz/seeds/ipin/*/*.txt "$shared"/ipin/*.txt; do [[ -f $f ]] && single ipin "$f" 120; done
 each_dir inria_android data/formats/inria-android/* "$shared"/inria-android/*
