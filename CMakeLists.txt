@@ -108,6 +108,16 @@ target_link_libraries(walkcompass_eval PRIVATE nlohmann_json::nlohmann_json)
 add_library(walkcompass INTERFACE)
 add_library(walkcompass::walkcompass ALIAS walkcompass)
 target_link_libraries(walkcompass INTERFACE walkcompass_core walkcompass_io walkcompass_eval)
+# Zipped exports (phyphox, Sensor Logger) are read with libzip (Debian libzip-dev) when present;
+# without it a zip is refused with "unzip first" (src/io/zip_export.cpp).
+# (Found by file: Debian's libzip CMake package names tools of another package.)
+find_path(WALKCOMPASS_LIBZIP_INCLUDE zip.h)
+find_library(WALKCOMPASS_LIBZIP_LIBRARY zip)
+if(WALKCOMPASS_LIBZIP_INCLUDE AND WALKCOMPASS_LIBZIP_LIBRARY)
+  target_link_libraries(walkcompass_io PRIVATE ${WALKCOMPASS_LIBZIP_LIBRARY})
+  set_source_files_properties(src/io/zip_export.cpp PROPERTIES COMPILE_DEFINITIONS
+    WALKCOMPASS_HAVE_LIBZIP=1)
+endif()
 
 # ---- command-line tool -----------------------------------------------------------------------
 if(WALKCOMPASS_BUILD_TOOL)

@@ -4,8 +4,10 @@ set -euo pipefail
 # clang + libclang-rt-14-dev: the libFuzzer targets (libFuzzer, ASan and UBSan runtimes).
 # python3-*: the Python package (python/): pybind11 and setuptools to build it, numpy and pandas
 # to run it, pytest and distributed (Dask) for its tests.
+# libzip-dev: zipped phyphox / Sensor Logger exports (optional at build time: without it zips are
+# refused with "unzip first"). pkgconf: the installed package's pkg-config test.
 pkgs=(build-essential cmake libeigen3-dev libcli11-dev nlohmann-json3-dev libgtest-dev libbenchmark-dev
-      clang libclang-rt-14-dev
+      clang libclang-rt-14-dev libzip-dev pkgconf
       python3-dev python3-venv python3-pip python3-setuptools pybind11-dev python3-pybind11
       python3-numpy python3-pandas python3-pytest python3-distributed)
 missing=()
@@ -15,3 +17,5 @@ if ((${#missing[@]})); then
   $SUDO apt-get update -qq
   DEBIAN_FRONTEND=noninteractive $SUDO apt-get install -y -qq "${missing[@]}"
 fi
+# The report's browser test (tests/report): chromium.
+bash "$(dirname "$0")/deps-browser.sh"

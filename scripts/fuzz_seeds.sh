@@ -17,7 +17,7 @@ mkdir -p "$out"
 declare -A names=(
   [trace_dir]="accelerometer.csv|gyroscope.csv|magnetometer.csv|truth.csv|steps.csv|meta.json"
   [phyphox]="Accelerometer.csv|Gyroscope.csv|Magnetometer.csv|Linear Acceleration.csv|Location.csv|meta/device.csv|meta/time.csv"
-  [sensor_logger]="Metadata.csv|TotalAcceleration.csv|Accelerometer.csv|Gravity.csv|Gyroscope.csv|Magnetometer.csv"
+  [sensor_logger]="Metadata.csv|TotalAcceleration.csv|Accelerometer.csv|Gravity.csv|Gyroscope.csv|Magnetometer.csv|Location.csv|meta.json"
   [inria_android]="accelerometer.txt|gyroscope-calibrated.txt|gyroscope.txt|magnetometer-calibrated.txt|magnetometer.txt|record.properties|timeAlignment.txt"
   [inria_ios]="description.txt|accelerometer.txt|gyroscope.txt|magnetometer-calibrated.txt|magnetometer.txt|timeAlignment.txt"
 )
@@ -65,6 +65,8 @@ each_dir phyphox fuzz/seeds/phyphox/* "$shared"/phyphox/*
 for f in fuzz/seeds/phyphox_raw/*/"Raw Data.csv"; do single phyphox_raw "$f"; done
 for d in "$shared"/phyphox/*; do [[ -f $d/Accelerometer.csv ]] && single phyphox_raw "$d/Accelerometer.csv"; done
 each_dir sensor_logger fuzz/seeds/sensor_logger/*
+# Zipped exports (fuzz/fuzz_zip.cpp): the whole archive, never cut at a line.
+for f in fuzz/seeds/zip/*.zip; do [[ -f $f ]] && single zip "$f" 100000000; done
 for f in data/formats/ms-ilc/*.txt "$shared"/ms-ilc/*.txt; do [[ -f $f ]] && single ms_ilc "$f" 120; done
 for f in fuzz/seeds/ipin/*/*.txt "$shared"/ipin/*.txt; do [[ -f $f ]] && single ipin "$f" 120; done
 each_dir inria_android data/formats/inria-android/* "$shared"/inria-android/*

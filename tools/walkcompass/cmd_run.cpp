@@ -1,11 +1,13 @@
 // walkcompass run TRACE [-o FILE]: the walking direction at every heel strike, as CSV.
-#include <fstream>
 #include <iostream>
 #include <memory>
+#include <optional>
 
 #include "commands.hpp"
 #include "options.hpp"
 #include "run_trace.hpp"
+#include "walkcompass/io/output_file.hpp"
+#include "walkcompass/io/trace_io.hpp"
 
 namespace walkcompass::cli {
 
@@ -38,19 +40,28 @@ void register_run(CLI::App& app) {
   add_columns_option(*cmd, args->columns);
   cmd->footer(
       "Bad rows are skipped and counted on stderr (docs/bad-input.md); a gap over 1 s resets\n"
-      "the estimator (flag 4). Exit codes: 0 done, 2 bad input (README, \"Commands\").");
+      "the estimator (flag 4). -o FILE is written beside FILE and renamed over it when complete;\n"
+      "an output that is one of the inputs is refused. Exit codes: 0 done, 1 the output could not\n"
+      "be written, 2 bad input (README, \"Commands\").");
   cmd->callback([args] {
-    std::ofstream file;
+    // Refused before anything is read: an output that would replace one of the inputs.
+    io::check_output_not_input(args->output, {args->trace}, io::kStepCsvHeader);
+    std::optional<io::OutputFile> file;  // -o FILE: renamed over FILE once complete
     auto open_output = [&]() -> std::ostream& {
       if (args->output == "-") return std::cout;
-      file.open(args->output);
-      if (!file) throw std::runtime_error("cannot write " + args->output);
-      return file;
+      file.emplace(args->output);
+      return file->stream();
     };
     io::InputSummary summary;
     const auto columns = column_map(args->columns);
     const RunSummary sum = run_trace(args->trace, args->est, open_output, &std::cerr, args->strict,
                                      &summary, columns ? &*columns : nullptr);
+    if (file) {
+      file->commit();
+    } else {
+      std::cout.flush();
+      if (!std::cout) throw io::OutputError("standard output", "write failed");
+    }
     const std::size_t* counts = sum.samples;
     const std::size_t steps = sum.steps, with_estimate = sum.with_estimate;
     print_input_summary("walkcompass: ", args->trace, summary);
