@@ -39,8 +39,17 @@ struct SettingError {
 /// interval not above the shortest, an even sign vote.
 [[nodiscard]] std::vector<SettingError> validate(const EstimatorSettings& settings);
 
+/// The site policy, one for the CLI, meta.json and the C API (docs/bad-input.md, "Site"): a date is
+/// a decimal year in kSiteYearMin..kSiteYearMax (outside the magnetic model's own span it is used
+/// with a warning: io::site_date_warning), a height in kSiteAltMinM..kSiteAltMaxM (the World
+/// Magnetic Model's range, m above the WGS-84 ellipsoid).
+inline constexpr double kSiteYearMin = 1900.0;     ///< decimal year
+inline constexpr double kSiteYearMax = 2100.0;     ///< decimal year
+inline constexpr double kSiteAltMinM = -1000.0;    ///< m
+inline constexpr double kSiteAltMaxM = 850000.0;   ///< m
+
 /// The site given for the World Magnetic Model (global/batch.hpp, settings_for_site): latitude,
-/// longitude, height and date within WMM2025's domain. Settings names "site.lat_deg",
+/// longitude, height and date within the site policy above. Settings names "site.lat_deg",
 /// "site.lon_deg", "site.alt_m", "site.date_year"; an absent location or date is no error.
 [[nodiscard]] std::vector<SettingError> validate_site(const TraceMeta& site);
 

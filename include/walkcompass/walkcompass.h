@@ -128,7 +128,7 @@ typedef struct wc_settings {
   double site_lat_deg;        /**< degrees north, -90..90 (with has_site) */
   double site_lon_deg;        /**< degrees east, -180..360 (with has_site) */
   double site_alt_km;         /**< km above the WGS-84 ellipsoid, -1..850 (with has_site) */
-  double site_year;           /**< decimal year of the recording, 2024..2031 (2026.5: early July) */
+  double site_year;           /**< decimal year of the recording, 1900..2100 (2026.5: early July); outside WMM2025 (2025..2030) its field is extrapolated */
   /** s, 0..2: in the palm, the walking direction is turned toward a turn by atan(this x turn
    * rate): held ahead of the body, the phone moves sideways in a turn, and this is its own
    * direction of travel (0.5); 0 = the body's direction. Since WC_API_VERSION 3. */

@@ -117,7 +117,7 @@ TEST(CapiSettings, NorthSourceAndSite) {
   refused([](wc_settings& b) { b.site_lat_deg = 91.0; }, "settings.site_lat_deg");
   refused([](wc_settings& b) { b.site_lon_deg = std::nan(""); }, "settings.site_lon_deg");
   refused([](wc_settings& b) { b.site_alt_km = 900.0; }, "settings.site_alt_km");
-  refused([](wc_settings& b) { b.site_year = 2016.4; }, "settings.site_year");
+  refused([](wc_settings& b) { b.site_year = 1850.0; }, "settings.site_year");
   // Without has_site the site fields are not read.
   c.has_site = 0;
   c.site_lat_deg = std::nan("");

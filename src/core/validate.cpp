@@ -160,16 +160,16 @@ const Entry kEntries[] = {
 #undef WC_RULE
 #undef WC_SETTING
 
-// The site of the World Magnetic Model: WMM2025 is defined for 2025-2030, from 1 km below the
-// ellipsoid to 850 km above it (a year either side is allowed: its secular variation holds).
+// The site policy (validate.hpp): the World Magnetic Model's heights; dates it does not cover are
+// used with a warning (io::site_date_warning), impossible ones refused.
 const struct {
   std::string_view setting;
   SettingRange range;
 } kSite[] = {
     {"site.lat_deg", closed(-90.0, 90.0, "deg")},
     {"site.lon_deg", closed(-180.0, 360.0, "deg")},
-    {"site.alt_m", closed(-1000.0, 850000.0, "m")},
-    {"site.date_year", closed(2024.0, 2031.0, "decimal year")},
+    {"site.alt_m", closed(kSiteAltMinM, kSiteAltMaxM, "m")},
+    {"site.date_year", closed(kSiteYearMin, kSiteYearMax, "decimal year")},
 };
 
 std::string number(double v) {

@@ -392,7 +392,7 @@ static int cmd_bad_args(void) {
   s.site_lat_deg = 45.2;
   s.site_lon_deg = 5.8;
   s.site_alt_km = 0.2;
-  s.site_year = 2019.0;
+  s.site_year = 1850.0;
   CHECK(wc_create(&s, &h) == WC_ERR_INVALID_SETTINGS && h == NULL);
   CHECK(strstr(wc_last_error(NULL), "settings.site_year") != NULL);
   s.site_year = 2026.5;

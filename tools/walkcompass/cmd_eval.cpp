@@ -175,6 +175,8 @@ TraceOutcome evaluate_one(const EvalInput& in, const EvalOptions& o,
 void run_eval(const EvalOptions& o) {
   namespace fs = std::filesystem;
   const auto start = std::chrono::steady_clock::now();
+  // Refused before anything is read: a --json output that would replace one of the inputs.
+  if (!o.json.empty()) io::check_output_not_input(o.json, o.corpus, "{");
 
   eval::EvalReport report;
   report.method = o.est.method;

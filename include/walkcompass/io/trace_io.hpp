@@ -12,6 +12,7 @@
 #include "walkcompass/io/recording.hpp"
 #include "walkcompass/step_event.hpp"
 #include "walkcompass/trace.hpp"
+#include "walkcompass/validate.hpp"
 
 namespace walkcompass::io {
 
@@ -50,10 +51,10 @@ StreamCounts stream_samples(const std::string& dir,
 /// is a decimal year in kSiteYearMin..kSiteYearMax, an altitude in kSiteAltMinM..kSiteAltMaxM
 /// (the World Magnetic Model's range, -1 km to 850 km); anything else (or not finite) is
 /// refused naming the field and the file.
-inline constexpr double kSiteYearMin = 1900.0;
-inline constexpr double kSiteYearMax = 2100.0;
-inline constexpr double kSiteAltMinM = -1000.0;   ///< m
-inline constexpr double kSiteAltMaxM = 850000.0;  ///< m
+using walkcompass::kSiteAltMaxM;  // (validate.hpp: one site policy for every input)
+using walkcompass::kSiteAltMinM;
+using walkcompass::kSiteYearMax;
+using walkcompass::kSiteYearMin;
 /// A date in that span but outside the magnetic model's (WMM2025: 2025.0 to 2030.0) is used with
 /// one warning: its text, or nullopt when the model covers `year`.
 [[nodiscard]] std::optional<std::string> site_date_warning(double year);
