@@ -70,11 +70,15 @@ TEST(Validate, Site) {
   TraceMeta site;
   EXPECT_TRUE(validate_site(site).empty());  // no site: magnetic north, no error
   site.location = GeoLocation{91.0, 400.0, 0.0};
-  site.date_year = 2019.0;  // outside WMM2025
+  site.date_year = 1850.0;  // before any magnetic model this one could extrapolate
   EXPECT_EQ(names(validate_site(site)), "site.lat_deg site.lon_deg site.date_year ");
   site.location = GeoLocation{45.2, 5.8, 200.0};
   site.date_year = 2026.5;
   EXPECT_TRUE(validate_site(site).empty());
+  site.date_year = 2016.4;  // outside WMM2025: used (with a warning where there is a channel)
+  EXPECT_TRUE(validate_site(site).empty());
+  site.date_year = std::numeric_limits<double>::quiet_NaN();
+  EXPECT_EQ(names(validate_site(site)), "site.date_year ");
 }
 
 TEST(Validate, RangesByName) {
