@@ -13,8 +13,9 @@ python=${WALKCOMPASS_PYTHON:-/usr/bin/python3}
 [[ -x $cli ]] || { echo "python_test.sh: $cli not found: build the command first" >&2; exit 2; }
 cli=$(realpath "$cli")
 mkdir -p "$build"
+build=$(realpath "$build")
 [[ -x $build/venv/bin/python ]] || "$python" -m venv --system-site-packages "$build/venv"
-WALKCOMPASS_BUILD_DIR=$PWD/$build/cmake CMAKE_BUILD_PARALLEL_LEVEL=${CMAKE_BUILD_PARALLEL_LEVEL:-$(nproc)} \
+WALKCOMPASS_BUILD_DIR=$build/cmake CMAKE_BUILD_PARALLEL_LEVEL=${CMAKE_BUILD_PARALLEL_LEVEL:-$(nproc)} \
   "$build/venv/bin/python" -m pip install --no-build-isolation --no-index --no-deps --quiet ./python
 # From outside the source tree, so that the installed package is the one tested.
 (cd "$build" && WALKCOMPASS_CLI=$cli venv/bin/python -m pytest -q -p no:cacheprovider \

@@ -425,7 +425,7 @@ PYBIND11_MODULE(_walkcompass, m) {
       py::object cls = py::module_::import("walkcompass._errors").attr("InputError");
       py::object err = cls(e.file(), e.line(), e.message());
       PyErr_SetObject(cls.ptr(), err.ptr());
-    } catch (const SettingError& e) {
+    } catch (const python::SettingError& e) {
       py::object cls = py::module_::import("walkcompass._errors").attr("SettingError");
       py::object err = cls(e.name(), e.what());
       PyErr_SetObject(cls.ptr(), err.ptr());
@@ -465,7 +465,7 @@ PYBIND11_MODULE(_walkcompass, m) {
   m.def("run_recording", [](const Recording& r, const py::dict& kw) {
     const RunOptions o = parse_options(settings_of(kw));
     if (o.strict || o.columns)
-      throw SettingError(o.strict ? "strict" : "columns",
+      throw python::SettingError(o.strict ? "strict" : "columns",
                          "is a reading setting: give it to walkcompass.read()");
     std::vector<StepEvent> events;
     {
@@ -484,7 +484,7 @@ PYBIND11_MODULE(_walkcompass, m) {
   m.def("evaluate_json", [](const std::vector<std::string>& roots, bool with_events,
                             const py::dict& kw) {
     const RunOptions o = parse_options(settings_of(kw));
-    if (o.columns) throw SettingError("columns", "is not an evaluation setting");
+    if (o.columns) throw python::SettingError("columns", "is not an evaluation setting");
     py::gil_scoped_release release;
     return evaluate_json(roots, o, with_events);
   });
@@ -495,9 +495,9 @@ PYBIND11_MODULE(_walkcompass, m) {
         for (const char* offline : {"smooth", "strict", "columns"})
           if (kw.contains(offline) && !kw[offline].is_none() &&
               (std::string(offline) != "smooth" || o.smooth))
-            throw SettingError(offline, "is not a streaming setting (walkcompass.run has it)");
+            throw python::SettingError(offline, "is not a streaming setting (walkcompass.run has it)");
         if (o.placement == "meta")
-          throw SettingError("placement", "'meta' needs a recording (walkcompass.run has it)");
+          throw python::SettingError("placement", "'meta' needs a recording (walkcompass.run has it)");
         return PyEstimator(o);
       }))
       .def("push", &PyEstimator::push)

@@ -8,6 +8,8 @@
 
 #include "walkcompass/geomag/decimal_year.hpp"
 #include "walkcompass/global/batch.hpp"
+#include "walkcompass/global/north_source.hpp"
+#include "walkcompass/validate.hpp"
 
 namespace walkcompass::python {
 
@@ -32,15 +34,26 @@ std::string one_of(const std::string& name, const SettingValue& v,
   throw SettingError(name, "'" + s + "' is not one of " + join(allowed));
 }
 
-double number_in(const std::string& name, const SettingValue& v, double lo, double hi,
-                 const char* unit) {
+// A number within the range validate() gives the setting at `path` (validate.hpp: the one check
+// the C API and the command line use too); `scale` turns the Python unit into the setting's.
+double number_in(const std::string& name, const SettingValue& v, std::string_view path,
+                 double scale = 1.0) {
   if (v.kind != SettingValue::Kind::number) throw SettingError(name, "must be a number");
-  if (!(v.number >= lo && v.number <= hi)) {  // false for NaN
+  const auto range = setting_range(path);
+  if (range && !range->contains(v.number * scale)) {
     std::ostringstream os;
-    os << v.number << " is outside [" << lo << ", " << hi << "]" << (*unit ? " " : "") << unit;
+    os << v.number << " is outside " << range->text();
+    if (scale != 1.0) os << " (x " << scale << ")";
     throw SettingError(name, os.str());
   }
+  if (!std::isfinite(v.number)) throw SettingError(name, "must be finite");
   return v.number;
+}
+
+std::vector<std::string> north_names() {
+  std::vector<std::string> names;
+  for (const auto& n : kNorthSourceNames) names.emplace_back(n.name);
+  return names;
 }
 
 bool flag_of(const std::string& name, const SettingValue& v) {
@@ -50,7 +63,7 @@ bool flag_of(const std::string& name, const SettingValue& v) {
 
 using Setter = std::function<void(RunOptions&, const std::string&, const SettingValue&)>;
 
-// The ranges of the CLI's checks (tools/walkcompass/options.cpp, add_estimator_options).
+// The CLI's estimator options by name; every range is validate()'s (validate.hpp).
 const std::vector<std::pair<std::string, Setter>>& setters() {
   static const std::vector<std::pair<std::string, Setter>> table = {
       {"method", [](RunOptions& o, const std::string& n, const SettingValue& v) {
@@ -60,44 +73,46 @@ const std::vector<std::pair<std::string, Setter>>& setters() {
          o.placement = one_of(n, v, {"auto", "palm", "pocket", "swing", "ear", "meta"});
        }},
       {"palm_axis_prior", [](RunOptions& o, const std::string& n, const SettingValue& v) {
-         o.palm_axis_prior = number_in(n, v, 0.0, 1.0, "");
+         o.palm_axis_prior = number_in(n, v, "local.palm_axis_prior");
        }},
       {"palm_axis_tilt", [](RunOptions& o, const std::string& n, const SettingValue& v) {
-         o.palm_axis_tilt_deg = number_in(n, v, 0.0, 45.0, "deg");
+         o.palm_axis_tilt_deg = number_in(n, v, "local.palm_axis_tilt_deg");
        }},
       {"palm_turn_lead", [](RunOptions& o, const std::string& n, const SettingValue& v) {
-         o.palm_turn_lead = number_in(n, v, 0.0, 2.0, "s");
+         o.palm_turn_lead = number_in(n, v, "local.palm_turn_lead");
        }},
       {"anchor", [](RunOptions& o, const std::string& n, const SettingValue& v) {
          o.anchor = one_of(n, v, {"auto", "gravity", "sum"});
        }},
       {"north", [](RunOptions& o, const std::string& n, const SettingValue& v) {
-         o.north = one_of(n, v, {"robust", "tracking", "complementary", "fusion", "imt", "compass"});
+         o.north = one_of(n, v, north_names());
        }},
       {"imt_clean_field", [](RunOptions& o, const std::string& n, const SettingValue& v) {
-         o.imt_clean_field_ut = number_in(n, v, 0.0, HUGE_VAL, "uT");
+         o.imt_clean_field_ut = number_in(n, v, "global.imt_clean_field_ut");
        }},
       {"north_spread", [](RunOptions& o, const std::string& n, const SettingValue& v) {
-         o.north_spread_ut = number_in(n, v, 0.0, 100.0, "uT");
+         o.north_spread_ut = number_in(n, v, "global.robust.spread_scale_ut");
        }},
       {"smooth", [](RunOptions& o, const std::string& n, const SettingValue& v) {
          o.smooth = flag_of(n, v);
        }},
       {"lat", [](RunOptions& o, const std::string& n, const SettingValue& v) {
-         o.lat_deg = number_in(n, v, -90.0, 90.0, "degrees north");
+         o.lat_deg = number_in(n, v, "site.lat_deg");
        }},
       {"lon", [](RunOptions& o, const std::string& n, const SettingValue& v) {
-         o.lon_deg = number_in(n, v, -180.0, 360.0, "degrees east");
+         o.lon_deg = number_in(n, v, "site.lon_deg");
        }},
       {"alt_km", [](RunOptions& o, const std::string& n, const SettingValue& v) {
-         o.alt_km = number_in(n, v, -HUGE_VAL, HUGE_VAL, "km");
+         o.alt_km = number_in(n, v, "site.alt_m", 1000.0);
        }},
       {"date", [](RunOptions& o, const std::string& n, const SettingValue& v) {
          const std::string d = v.kind == SettingValue::Kind::number
                                    ? [&] { std::ostringstream os; os.precision(17); os << v.number; return os.str(); }()
                                    : text_of(n, v);
-         if (!geomag::parse_decimal_year(d))
-           throw SettingError(n, "'" + d + "' is neither a decimal year nor YYYY-MM-DD");
+         const auto year = geomag::parse_decimal_year(d);
+         if (!year) throw SettingError(n, "'" + d + "' is neither a decimal year nor YYYY-MM-DD");
+         number_in(n, SettingValue{.kind = SettingValue::Kind::number, .number = *year},
+                   "site.date_year");
          o.date = d;
        }},
       {"strict", [](RunOptions& o, const std::string& n, const SettingValue& v) {
@@ -162,6 +177,9 @@ EstimatorSettings make_settings(const RunOptions& o, const TraceMeta& meta) {
     s.steps.force_anchor = true;
     s.steps.sum_of_axes = o.anchor == "sum";
   }
+  // The one check of every setting (validate.hpp), as the C API and the command line make it.
+  if (const auto errors = validate(s); !errors.empty())
+    throw SettingError(errors.front().setting, errors.front().message());
   return s;
 }
 
