@@ -363,8 +363,7 @@ void register_eval(CLI::App& app) {
                   "recordings (any format 'run' reads) or folders of them")
       ->required()
       ->check(CLI::ExistingPath);
-  sub->add_option("--json", opts->json, "also write every number (per group, per trace, per "
-                                        "scored event) to this JSON file");
+  sub->add_option("--json", opts->json, "also write every number to this JSON file");
   add_estimator_options(*sub, opts->est);
   sub->add_flag("--placement-from-meta", opts->placement_from_meta,
                 "same as --placement meta");
@@ -382,7 +381,7 @@ void register_eval(CLI::App& app) {
   sub->add_flag("--json-no-events", opts->no_events_in_json,
                 "leave the per-event error lists out of the JSON file");
   sub->add_option("--drop-sensor", opts->drop_sensors,
-                  "ignore this sensor of every recording, to measure what it costs; repeatable")
+                  "ignore this sensor of every recording (repeatable)")
       ->check(CLI::IsMember({"gyroscope", "magnetometer"}));
   add_strict_option(*sub, opts->strict);
   sub->add_option("-j,--jobs", opts->jobs,

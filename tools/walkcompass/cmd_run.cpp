@@ -39,10 +39,8 @@ void register_run(CLI::App& app) {
   add_strict_option(*cmd, args->strict);
   add_columns_option(*cmd, args->columns);
   cmd->footer(
-      "Bad rows are skipped and counted on stderr (docs/bad-input.md); a gap over 1 s resets\n"
-      "the estimator (flag 4). -o FILE is written beside FILE and renamed over it when complete;\n"
-      "an output that is one of the inputs is refused. Exit codes: 0 done, 1 the output could not\n"
-      "be written, 2 bad input (README, \"Commands\").");
+      "Bad rows are skipped and counted on stderr (docs/bad-input.md). -o FILE is replaced only\n"
+      "when the run completes. Exit codes: 0 done, 1 output not written, 2 bad input.");
   cmd->callback([args] {
     // Refused before anything is read: an output that would replace one of the inputs.
     io::check_output_not_input(args->output, {args->trace}, io::kStepCsvHeader);

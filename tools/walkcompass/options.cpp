@@ -135,8 +135,7 @@ void add_estimator_options(CLI::App& cmd, EstimatorOptions& o) {
 
 void add_strict_option(CLI::App& cmd, bool& strict) {
   cmd.add_flag("--strict", strict,
-               "stop at the first bad row with FILE:LINE: what is wrong (exit code 2). By\n"
-               "default bad rows are skipped and counted on stderr (docs/bad-input.md)");
+               "stop at the first bad row with FILE:LINE: what is wrong (exit code 2)");
 }
 
 void add_columns_option(CLI::App& cmd, std::string& spec) {
