@@ -5,7 +5,6 @@
 #include <Eigen/LU>
 #include <algorithm>
 #include <cmath>
-#include <numbers>
 
 #include "util/fast_math.hpp"
 
@@ -13,8 +12,6 @@ namespace walkcompass {
 namespace {
 
 using detail::wrap_pi;
-
-constexpr double kPi = std::numbers::pi;
 
 using Mat2 = Eigen::Matrix2d;
 using Vec2 = Eigen::Vector2d;
