@@ -15,6 +15,8 @@
 #include "walkcompass/local/stride_direction_filter.hpp"
 #include "walkcompass/ring_buffer.hpp"
 
+#include "local/stride_levelling.hpp"
+
 namespace walkcompass {
 namespace {
 
@@ -95,10 +97,10 @@ struct Estimator::Impl {
         filter(s.local),
         global(s.global),
         buffer(history_capacity(s.history)),
+        stride_levelling(buffer.capacity()),
         pending(kMaxPendingSteps),
         out(kMaxQueuedEvents) {
     if constexpr (!kMirrorHistory) window_scratch.reserve(buffer.capacity());
-    relevel_scratch.reserve(buffer.capacity());
   }
 
   EstimatorSettings settings;
@@ -114,8 +116,7 @@ struct Estimator::Impl {
   // The last `history` seconds of accelerometer samples, time-sorted.
   RingBuffer<LevelledSample, kMirrorHistory> buffer;
   std::vector<LevelledSample> window_scratch;  // a window that wraps (capacity fixed)
-  std::vector<LevelledSample> relevel_scratch;
-  AccelLevelling stride_levelling;  // the current step's re-levelling (relevel())
+  StrideLevelling stride_levelling;  // the current step's re-levelling (its copy reserved)
   RingBuffer<PendingStep> pending;  // heel strikes waiting for the samples that follow them
   RingBuffer<StepEvent> out;        // events not yet polled
   std::size_t dropped_samples = 0;  // history samples dropped early (accelerometer too fast)
@@ -285,11 +286,18 @@ struct Estimator::Impl {
     }
     if (walk_state.last_dropped_t >= lo) e.flags |= kStepIncomplete;  // samples lost to a too-fast stream
     std::optional<Quat> stride_rotation;  // the re-levelling of the window's accelerations
-    const AccelLevelling* levelling = nullptr;  // or null: relevel() rotated them into a copy
-    if (settings.local.relevel_stride && period > 0.0)
-      stride_rotation = relevel(window, q_at_t, e.t, period, levelling);
-    // relevel() leaves the samples' orientations unrotated unless an observer looks at the
-    // window (the direction rules read only t and accel): rotate the two needed here.
+    const AccelLevelling* levelling = nullptr;  // or null: rotated into a copy (or none)
+    if (settings.local.relevel_stride && period > 0.0) {
+      // The samples are rotated into a copy only when an observer will see the window.
+      if (const auto r = stride_levelling.apply(window, q_at_t, e.t, period, bool(observer))) {
+        stride_rotation = r->rotation;
+        window = r->samples;
+        q_at_t = r->orientation_at_t;
+        levelling = r->levelling;
+      }
+    }
+    // Without a copy the samples' orientations stay unrotated (the direction rules read only t
+    // and accel): rotate the two needed here.
     const auto levelled_orientation = [&](const LevelledSample& s) -> Quat {
       if (stride_rotation && !observer) return *stride_rotation * s.orientation;
       return s.orientation;
@@ -305,50 +313,6 @@ struct Estimator::Impl {
     if (e.local && have_mag) attach_heading(e, q_at_t);
     if (observer) observer(w, e);
     if (out.push_back(e)) ++dropped_events;
-  }
-
-  // Over one stride the body returns to the same state, so the stride's mean acceleration is
-  // zero: a mean left in the levelled frame is the attitude filter's tilt error (a linear
-  // acceleration it took for gravity). Rotate the window (and the heel-strike orientation) so
-  // that the mean points along gravity (docs/accuracy.md, "Stride re-levelling"). Returns the
-  // rotation, if any.
-  //
-  // The window's samples are rotated (into relevel_scratch) only when an observer will see it.
-  // Otherwise the rotation goes to the direction rules with the window (StepWindow::levelling),
-  // which apply it to the samples they read: copying and rotating ~170 samples per step was ~10%
-  // of the pipeline's instructions (docs/performance.md); complete() rotates the two
-  // orientations it needs.
-  std::optional<Quat> relevel(std::span<const LevelledSample>& window, Quat& q_at_t, double t,
-                              double period, const AccelLevelling*& levelling) {
-    // The stride [t - period, t + period): a contiguous run of the time-sorted window.
-    const auto before = [](const LevelledSample& s, double x) { return s.t < x; };
-    const auto s0 = std::lower_bound(window.begin(), window.end(), t - period, before);
-    const auto s1 = std::lower_bound(s0, window.end(), t + period, before);
-    if (s0 == s1) return std::nullopt;
-    Vec3 mean = Vec3::Zero();
-    for (auto it = s0; it != s1; ++it) mean += it->accel;
-    const double n = static_cast<double>(s1 - s0);
-    const Vec3 up(0.0, 0.0, kGravity);
-    const Quat r = Quat::FromTwoVectors(mean / n + up, Vec3::UnitZ());
-    // r (a + up) - up = R a + (R up - up): one matrix-vector product per sample (the same up to
-    // rounding as rotating by the quaternion, at half the instructions).
-    stride_levelling.rotation = r.toRotationMatrix();
-    stride_levelling.offset = stride_levelling.rotation.col(2) * kGravity - up;
-    q_at_t = r * q_at_t;
-    if (!observer) {
-      levelling = &stride_levelling;
-      return r;
-    }
-    relevel_scratch.resize(window.size());  // capacity reserved at construction: no allocation
-    const StepWindow rotated{t, period, 0, 0.0, q_at_t, window, &stride_levelling};
-    for (std::size_t i = 0; i < window.size(); ++i) {
-      LevelledSample& o = relevel_scratch[i];
-      o.t = window[i].t;
-      o.accel = rotated.accel(i);
-      o.orientation = r * window[i].orientation;
-    }
-    window = relevel_scratch;
-    return r;
   }
 
   void attach_heading(StepEvent& e, const Quat& q_at_t) {
