@@ -172,60 +172,66 @@ TraceOutcome evaluate_one(const EvalInput& in, const EvalOptions& o,
   return r;
 }
 
-void run_eval(const EvalOptions& o) {
+// What the evaluation counts besides the report, for its summary on stderr.
+struct EvalCounts {
+  std::size_t found = 0;         // recordings found
+  std::size_t filtered_out = 0;  // not matching --filter
+  std::size_t no_truth = 0;
+  std::size_t nothing_scored = 0;
+  io::InputSummary totals;
+  std::size_t with_rejections = 0, warnings = 0, truth_rejected = 0;
+  bool bad_argument = false;  // an argument that does not exist or cannot be read
+};
+
+// The recordings under the arguments (each may be a corpus, a dataset, one trace or one raw
+// recording, or a folder of raw recordings), in sorted order.
+std::vector<EvalInput> collect_inputs(const EvalOptions& o, EvalCounts& n) {
   namespace fs = std::filesystem;
-  const auto start = std::chrono::steady_clock::now();
-  // Refused before anything is read: a --json output that would replace one of the inputs.
-  if (!o.json.empty()) io::check_output_not_input(o.json, o.corpus, "{");
-
-  eval::EvalReport report;
-  report.method = o.est.method;
-  report.placement_forced = o.placement_from_meta || o.est.placement == "meta";
-
-  // Collect the recordings (each argument may be a corpus, a dataset, one trace or one raw
-  // recording, or a folder of raw recordings).
   std::map<std::string, bool> found;  // path -> native
-  bool bad_argument = false;
   for (const auto& root : o.corpus) {
     std::error_code ec;
     if (!fs::exists(root, ec)) {
       std::cerr << "walkcompass eval: error: " << root << ": no such file or directory\n";
-      bad_argument = true;
+      n.bad_argument = true;
       continue;
     }
     try {
       find_recordings(root, found);
     } catch (const std::exception& e) {
       std::cerr << "walkcompass eval: error: " << root << ": " << e.what() << '\n';
-      bad_argument = true;
+      n.bad_argument = true;
     }
   }
   std::vector<EvalInput> inputs;
   for (const auto& [path, native] : found) inputs.push_back({path, native});
+  n.found = inputs.size();
+  return inputs;
+}
 
-  // Which traces to evaluate (in sorted order), then the per-trace work in parallel, each
-  // result in its own slot; the report is assembled in that order whatever --jobs is, so the
-  // output does not depend on it.
-  std::size_t filtered_out = 0;
-  std::size_t no_truth = 0;
-  io::InputSummary totals;
-  std::size_t with_rejections = 0, warnings = 0, truth_rejected = 0;
+// Which recordings to evaluate: those matching --filter, and (trace directories) with a truth.
+std::vector<EvalInput> select_inputs(const std::vector<EvalInput>& inputs, const EvalOptions& o,
+                                     eval::EvalReport& report, EvalCounts& n) {
+  namespace fs = std::filesystem;
   std::vector<EvalInput> todo;
   for (const auto& in : inputs) {
     const std::string& dir = in.path;
     if (!o.filter.empty() && dir.find(o.filter) == std::string::npos) {
-      ++filtered_out;
+      ++n.filtered_out;
       continue;
     }
     const fs::path p(dir);
     std::error_code ec;
     if (in.native && !fs::exists(p / "truth.csv", ec) && !fs::exists(p / "steps.csv", ec)) {
-      ++no_truth;
+      ++n.no_truth;
       report.skipped.emplace_back(dir, "no truth.csv or steps.csv");
       continue;
     }
     todo.push_back(in);
   }
+  return todo;
+}
+
+Mounts draw_eval_mounts(const EvalOptions& o) {
   Mounts mounts;
   if (o.remount > 0) {
     // Two streams of one seed: the palm's mounts and everyone else's.
@@ -233,50 +239,64 @@ void run_eval(const EvalOptions& o) {
     mounts.palm = eval::draw_mounts(o.remount, o.remount_seed ^ 0x9e3779b97f4a7c15ULL,
                                     eval::MountKind::palm);
   }
-  std::vector<TraceOutcome> outcomes(todo.size());
-  parallel_for(todo.size(), job_count(o.jobs, todo.size()), [&](std::size_t i) {
-    outcomes[i] = evaluate_one(todo[i], o, report.settings, mounts);
-  });
+  return mounts;
+}
+
+// The outcomes, in the order of `todo`, into the report (and their messages onto stderr);
+// returns the re-mounted runs.
+std::vector<eval::RemountRun> gather_outcomes(const std::vector<EvalInput>& todo,
+                                              std::vector<TraceOutcome>& outcomes,
+                                              eval::EvalReport& report, EvalCounts& n) {
   std::vector<eval::RemountRun> remount_runs_all;
-  std::size_t nothing_scored = 0;
   for (std::size_t i = 0; i < todo.size(); ++i) {
     auto& r = outcomes[i];
     const std::string& dir = todo[i].path;
-    totals.add_counts(r.summary);
+    n.totals.add_counts(r.summary);
     if (r.summary.rejected() > 0) {
-      ++with_rejections;
+      ++n.with_rejections;
       print_input_summary("walkcompass eval: ", dir, r.summary);
     }
-    warnings += r.summary.warnings.size();
-    if (const io::StreamSummary* ts = r.summary.find("truth")) truth_rejected += ts->rejected;
+    n.warnings += r.summary.warnings.size();
+    if (const io::StreamSummary* ts = r.summary.find("truth")) n.truth_rejected += ts->rejected;
     if (r.kind == TraceOutcome::Kind::scored) {
       if (!eval::anything_scored(r.result)) {
         // Every truth row rejected or invalid, or no event where the truth is valid: said here,
         // counted below, and the run fails when no recording had anything scored.
-        ++nothing_scored;
+        ++n.nothing_scored;
         std::cerr << "walkcompass eval: warning: " << dir << ": nothing could be scored ("
                   << eval::why_nothing_scored(r.result) << ")\n";
       }
       for (auto& run : r.remount) remount_runs_all.push_back(std::move(run));
       report.traces.push_back(std::move(r.result));
     } else if (r.kind == TraceOutcome::Kind::no_truth) {
-      ++no_truth;
+      ++n.no_truth;
       report.skipped.emplace_back(dir, std::move(r.error));
     } else {
       std::cerr << r.message << '\n';
       report.failed.emplace_back(dir, std::move(r.error));
     }
   }
+  return remount_runs_all;
+}
 
-  eval::GroupOptions gopt;
-  gopt.split_by_os = o.by_os;
-  gopt.by_walker = o.by_walker;
-  report.groups = eval::aggregate(report.traces, report.settings, gopt);
-  report.by_walker = o.by_walker;
-  if (o.remount > 0) report.remount = eval::aggregate_remount(remount_runs_all, report.settings);
-  report.confusion = eval::confusion_matrix(report.traces);
+// The global heading per trace: each trace its own group (placement column: "placement: trace").
+void print_heading_per_trace(std::ostream& out, const EvalOptions& o,
+                             const eval::EvalReport& report) {
+  std::vector<eval::HeadingGroup> rows;
+  for (const auto& t : report.traces) {
+    if (t.heading_scored.empty()) continue;
+    for (auto g : eval::aggregate_heading({t})) {
+      g.placement_label += ": " + t.trace;
+      rows.push_back(std::move(g));
+    }
+  }
+  out << "\n## Global heading per trace (north source: " << o.est.north
+      << (o.est.smooth ? ", smoothed forward and backward (offline)" : "") << ")\n\n";
+  eval::print_heading_table(out, rows);
+}
 
-  std::ostream& out = std::cout;
+// The report's tables (Markdown) on `out`.
+void print_report(std::ostream& out, const EvalOptions& o, const eval::EvalReport& report) {
   out << "# walkcompass eval (local direction method: " << o.est.method
       << (o.placement_from_meta ? "; placement forced from meta.json" : "");
   for (const auto& d : o.drop_sensors) out << "; " << d << " dropped";
@@ -301,22 +321,63 @@ void run_eval(const EvalOptions& o) {
   if (o.per_trace) {
     out << "\n## Per trace\n\n";
     eval::print_trace_table(out, report.traces, report.settings);
-    // The global heading per trace: each trace its own group (placement column: "placement:
-    // trace").
-    std::vector<eval::HeadingGroup> rows;
-    for (const auto& t : report.traces) {
-      if (t.heading_scored.empty()) continue;
-      for (auto g : eval::aggregate_heading({t})) {
-        g.placement_label += ": " + t.trace;
-        rows.push_back(std::move(g));
-      }
-    }
-    out << "\n## Global heading per trace (north source: " << o.est.north
-        << (o.est.smooth ? ", smoothed forward and backward (offline)" : "") << ")\n\n";
-    eval::print_heading_table(out, rows);
+    print_heading_per_trace(out, o, report);
   }
   out.flush();
+}
 
+// What was read, evaluated, skipped and failed, and the time taken (s), on stderr.
+void print_eval_summary(const EvalOptions& o, const eval::EvalReport& report,
+                        const EvalCounts& n, double secs) {
+  io::print_summary(std::cerr, n.totals, "walkcompass eval: input, all recordings: ");
+  std::cerr << "walkcompass eval: input: " << n.with_rejections
+            << " recording(s) with rejected rows (listed above), " << n.warnings
+            << " warning(s) (gaps, rate changes, clock jumps, saturation: walkcompass info or run "
+               "lists them)\n";
+  std::cerr << "walkcompass eval: " << n.found << " recordings found; "
+            << report.traces.size() << " evaluated";
+  if (n.nothing_scored > 0) std::cerr << " (" << n.nothing_scored << " with nothing scored)";
+  std::cerr << ", " << report.failed.size() << " failed to read";
+  if (n.no_truth > 0) std::cerr << ", " << n.no_truth << " skipped (no truth.csv or steps.csv)";
+  if (n.filtered_out > 0) std::cerr << ", " << n.filtered_out << " not matching --filter";
+  if (n.truth_rejected > 0) std::cerr << "; " << n.truth_rejected << " truth row(s) rejected";
+  std::cerr << "; " << std::fixed;
+  std::cerr.precision(1);
+  std::cerr << secs << " s\n";
+  if (!o.json.empty()) std::cerr << "walkcompass eval: wrote " << o.json << '\n';
+}
+
+void run_eval(const EvalOptions& o) {
+  const auto start = std::chrono::steady_clock::now();
+  // Refused before anything is read: a --json output that would replace one of the inputs.
+  if (!o.json.empty()) io::check_output_not_input(o.json, o.corpus, "{");
+
+  eval::EvalReport report;
+  report.method = o.est.method;
+  report.placement_forced = o.placement_from_meta || o.est.placement == "meta";
+  EvalCounts n;
+  const std::vector<EvalInput> inputs = collect_inputs(o, n);
+
+  // Which traces to evaluate (in sorted order), then the per-trace work in parallel, each
+  // result in its own slot; the report is assembled in that order whatever --jobs is, so the
+  // output does not depend on it.
+  const std::vector<EvalInput> todo = select_inputs(inputs, o, report, n);
+  const Mounts mounts = draw_eval_mounts(o);
+  std::vector<TraceOutcome> outcomes(todo.size());
+  parallel_for(todo.size(), job_count(o.jobs, todo.size()), [&](std::size_t i) {
+    outcomes[i] = evaluate_one(todo[i], o, report.settings, mounts);
+  });
+  const std::vector<eval::RemountRun> remount_runs_all = gather_outcomes(todo, outcomes, report, n);
+
+  eval::GroupOptions gopt;
+  gopt.split_by_os = o.by_os;
+  gopt.by_walker = o.by_walker;
+  report.groups = eval::aggregate(report.traces, report.settings, gopt);
+  report.by_walker = o.by_walker;
+  if (o.remount > 0) report.remount = eval::aggregate_remount(remount_runs_all, report.settings);
+  report.confusion = eval::confusion_matrix(report.traces);
+
+  print_report(std::cout, o, report);
   if (!o.json.empty()) {
     io::OutputFile f(o.json);  // renamed over o.json once complete (OutputError naming it)
     eval::write_json(f.stream(), report, !o.no_events_in_json);
@@ -325,29 +386,13 @@ void run_eval(const EvalOptions& o) {
 
   const double secs =
       std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
-  io::print_summary(std::cerr, totals, "walkcompass eval: input, all recordings: ");
-  std::cerr << "walkcompass eval: input: " << with_rejections
-            << " recording(s) with rejected rows (listed above), " << warnings
-            << " warning(s) (gaps, rate changes, clock jumps, saturation: walkcompass info or run "
-               "lists them)\n";
-  std::cerr << "walkcompass eval: " << inputs.size() << " recordings found; "
-            << report.traces.size() << " evaluated";
-  if (nothing_scored > 0) std::cerr << " (" << nothing_scored << " with nothing scored)";
-  std::cerr << ", " << report.failed.size() << " failed to read";
-  if (no_truth > 0) std::cerr << ", " << no_truth << " skipped (no truth.csv or steps.csv)";
-  if (filtered_out > 0) std::cerr << ", " << filtered_out << " not matching --filter";
-  if (truth_rejected > 0) std::cerr << "; " << truth_rejected << " truth row(s) rejected";
-  std::cerr << "; " << std::fixed;
-  std::cerr.precision(1);
-  std::cerr << secs << " s\n";
-  if (!o.json.empty()) std::cerr << "walkcompass eval: wrote " << o.json << '\n';
-
-  if (report.traces.size() == nothing_scored) {
+  print_eval_summary(o, report, n, secs);
+  if (report.traces.size() == n.nothing_scored) {
     std::cerr << "walkcompass eval: error: nothing could be scored (no recording with a truth row "
                  "or reference step to score an estimate against)\n";
     throw CLI::RuntimeError(1);
   }
-  if (!report.failed.empty() || bad_argument) throw CLI::RuntimeError(1);
+  if (!report.failed.empty() || n.bad_argument) throw CLI::RuntimeError(1);
 }
 
 }  // namespace

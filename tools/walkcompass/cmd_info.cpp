@@ -355,6 +355,99 @@ void write_json(std::ostream& out, const std::string& path, const io::ReadOption
   out.flush();
 }
 
+struct InfoArgs {
+  std::string path;
+  std::string format = "auto";
+  bool strict = false;
+  std::string columns;
+  bool json = false;
+};
+
+// The recording described as text on `o`.
+void print_text(std::ostream& o, const std::string& path, const io::ReadOptions& opt,
+                const io::ReadReport& report, const Trace& tr) {
+  o << "path:        " << path << '\n';
+  o << "format:      " << io::to_string(report.format)
+    << (opt.columns ? " (--columns " + opt.columns->text + ")"
+                    : opt.format ? std::string(" (as requested)") : std::string(" (detected)"))
+  << '\n';
+  if (!tr.meta.device.empty() || !tr.meta.os.empty())
+    o << "device:      " << (tr.meta.device.empty() ? "unknown" : tr.meta.device)
+      << (tr.meta.os.empty() ? "" : " (" + tr.meta.os + ")") << '\n';
+  if (tr.meta.date_year) o << "date:        " << num(*tr.meta.date_year, 4) << " (decimal year)\n";
+  if (tr.meta.location)
+    o << "location:    " << num(tr.meta.location->lat_deg, 5) << ", "
+      << num(tr.meta.location->lon_deg, 5) << '\n';
+  double t0 = tr.accelerometer.front().t, t1 = tr.accelerometer.back().t;
+  for (const auto* v : {&tr.gyroscope, &tr.magnetometer}) {
+    if (v->empty()) continue;
+    t0 = std::min(t0, v->front().t);
+    t1 = std::max(t1, v->back().t);
+  }
+  o << "duration:    " << num(t1 - t0, 3) << " s (t " << num(t0, 3) << " .. " << num(t1, 3)
+    << " s)\n";
+  o << "clock:       " << report.clock << '\n';
+  o << "sensors:\n";
+  print_sensor(o, "accelerometer", tr.accelerometer, "m/s^2");
+  print_sensor(o, "gyroscope", tr.gyroscope, "rad/s");
+  print_sensor(o, "magnetometer", tr.magnetometer, "uT");
+  o << "units:\n";
+  for (const auto& u : report.units) o << "  " << u << '\n';
+  o << "converted:\n";
+  if (report.notes.empty()) o << "  nothing\n";
+  for (const auto& n : report.notes) o << "  " << n << '\n';
+  if (!report.ignored.empty()) {
+    o << "not used:\n";
+    for (const auto& n : report.ignored) o << "  " << n << '\n';
+  }
+  o << "truth:       ";
+  if (tr.has_truth) {
+    const auto valid = static_cast<std::size_t>(
+        std::count_if(tr.truth.begin(), tr.truth.end(), [](const TruthRow& r) { return r.valid; }));
+    const bool local = std::any_of(tr.truth.begin(), tr.truth.end(),
+                                   [](const TruthRow& r) { return r.local.has_value(); });
+    o << "yes, " << tr.truth.size() << " rows, " << valid << " valid ("
+      << num(tr.truth.empty() ? 0.0 : 100.0 * static_cast<double>(valid) / static_cast<double>(tr.truth.size()), 1)
+      << "%)" << (tr.meta.truth_kind.empty() ? "" : ", from " + tr.meta.truth_kind)
+      << (local ? ", with local direction" : "") << '\n';
+  } else {
+    o << "no\n";
+  }
+  o << "steps:       " << (tr.has_steps ? std::to_string(tr.steps.size()) + " reference foot contacts" : "no")
+    << '\n';
+  o << "files:\n";
+  for (const auto& f : report.files) o << "  " << f << '\n';
+  const auto warn = suspicious(tr);
+  o << "suspicious:";
+  if (warn.empty()) o << " nothing found";
+  o << '\n';
+  for (const auto& w : warn) o << "  " << w << '\n';
+  o.flush();
+}
+
+void run_info(const InfoArgs& a) {
+  io::ReadOptions opt;
+  opt.columns = column_map(a.columns);
+  io::ReadReport report;
+  io::InputSummary summary;
+  opt.report = &report;
+  opt.strict = a.strict;
+  opt.summary = &summary;
+  if (a.format != "auto") {
+    const auto f = io::recording_format_from_string(a.format);
+    if (!f) throw CLI::ValidationError("--format", "unknown format '" + a.format + "'");
+    opt.format = *f;
+  }
+  const Trace tr = io::read_recording(a.path, opt);
+  if (a.json) {
+    write_json(std::cout, a.path, opt, report, tr);
+    print_input_summary("walkcompass: ", a.path, summary);
+    return;
+  }
+  print_text(std::cout, a.path, opt, report, tr);
+  print_input_summary("walkcompass: ", a.path, summary);
+}
+
 }  // namespace
 
 void register_info(CLI::App& app) {
@@ -365,14 +458,7 @@ void register_info(CLI::App& app) {
       "(median) and their jitter, duration, gaps > 0.1 s, clock, units, what the reader\n"
       "converted, whether it has truth, and anything suspicious (accelerometer norm far from\n"
       "9.81 m/s^2 at rest, clipping plateaus, gyroscope bias...). Units: s, m/s^2, rad/s, uT.");
-  struct Args {
-    std::string path;
-    std::string format = "auto";
-    bool strict = false;
-    std::string columns;
-    bool json = false;
-  };
-  auto args = std::make_shared<Args>();
+  auto args = std::make_shared<InfoArgs>();
   cmd->add_option("PATH", args->path,
                   "recording: a directory or a file (any CSV file with --columns)")
       ->required();
@@ -393,85 +479,7 @@ void register_info(CLI::App& app) {
                 "units, converted, not_used, truth {present, rows, valid_rows, valid_percent,\n"
                 "kind, local}, steps {present, count}, files, suspicious); unknown values are\n"
                 "null. The input summary stays on stderr. docs/report.md");
-  cmd->callback([args] {
-    io::ReadOptions opt;
-    opt.columns = column_map(args->columns);
-    io::ReadReport report;
-    io::InputSummary summary;
-    opt.report = &report;
-    opt.strict = args->strict;
-    opt.summary = &summary;
-    if (args->format != "auto") {
-      const auto f = io::recording_format_from_string(args->format);
-      if (!f) throw CLI::ValidationError("--format", "unknown format '" + args->format + "'");
-      opt.format = *f;
-    }
-    const Trace tr = io::read_recording(args->path, opt);
-    if (args->json) {
-      write_json(std::cout, args->path, opt, report, tr);
-      print_input_summary("walkcompass: ", args->path, summary);
-      return;
-    }
-    std::ostream& o = std::cout;
-    o << "path:        " << args->path << '\n';
-    o << "format:      " << io::to_string(report.format)
-      << (opt.columns ? " (--columns " + opt.columns->text + ")"
-                      : opt.format ? std::string(" (as requested)") : std::string(" (detected)"))
-    << '\n';
-    if (!tr.meta.device.empty() || !tr.meta.os.empty())
-      o << "device:      " << (tr.meta.device.empty() ? "unknown" : tr.meta.device)
-        << (tr.meta.os.empty() ? "" : " (" + tr.meta.os + ")") << '\n';
-    if (tr.meta.date_year) o << "date:        " << num(*tr.meta.date_year, 4) << " (decimal year)\n";
-    if (tr.meta.location)
-      o << "location:    " << num(tr.meta.location->lat_deg, 5) << ", "
-        << num(tr.meta.location->lon_deg, 5) << '\n';
-    double t0 = tr.accelerometer.front().t, t1 = tr.accelerometer.back().t;
-    for (const auto* v : {&tr.gyroscope, &tr.magnetometer}) {
-      if (v->empty()) continue;
-      t0 = std::min(t0, v->front().t);
-      t1 = std::max(t1, v->back().t);
-    }
-    o << "duration:    " << num(t1 - t0, 3) << " s (t " << num(t0, 3) << " .. " << num(t1, 3)
-      << " s)\n";
-    o << "clock:       " << report.clock << '\n';
-    o << "sensors:\n";
-    print_sensor(o, "accelerometer", tr.accelerometer, "m/s^2");
-    print_sensor(o, "gyroscope", tr.gyroscope, "rad/s");
-    print_sensor(o, "magnetometer", tr.magnetometer, "uT");
-    o << "units:\n";
-    for (const auto& u : report.units) o << "  " << u << '\n';
-    o << "converted:\n";
-    if (report.notes.empty()) o << "  nothing\n";
-    for (const auto& n : report.notes) o << "  " << n << '\n';
-    if (!report.ignored.empty()) {
-      o << "not used:\n";
-      for (const auto& n : report.ignored) o << "  " << n << '\n';
-    }
-    o << "truth:       ";
-    if (tr.has_truth) {
-      const auto valid = static_cast<std::size_t>(
-          std::count_if(tr.truth.begin(), tr.truth.end(), [](const TruthRow& r) { return r.valid; }));
-      const bool local = std::any_of(tr.truth.begin(), tr.truth.end(),
-                                     [](const TruthRow& r) { return r.local.has_value(); });
-      o << "yes, " << tr.truth.size() << " rows, " << valid << " valid ("
-        << num(tr.truth.empty() ? 0.0 : 100.0 * static_cast<double>(valid) / static_cast<double>(tr.truth.size()), 1)
-        << "%)" << (tr.meta.truth_kind.empty() ? "" : ", from " + tr.meta.truth_kind)
-        << (local ? ", with local direction" : "") << '\n';
-    } else {
-      o << "no\n";
-    }
-    o << "steps:       " << (tr.has_steps ? std::to_string(tr.steps.size()) + " reference foot contacts" : "no")
-      << '\n';
-    o << "files:\n";
-    for (const auto& f : report.files) o << "  " << f << '\n';
-    const auto warn = suspicious(tr);
-    o << "suspicious:";
-    if (warn.empty()) o << " nothing found";
-    o << '\n';
-    for (const auto& w : warn) o << "  " << w << '\n';
-    o.flush();
-    print_input_summary("walkcompass: ", args->path, summary);
-  });
+  cmd->callback([args] { run_info(*args); });
 }
 
 }  // namespace walkcompass::cli
