@@ -5,7 +5,10 @@
 #include <cstdio>
 #include <cstdlib>
 #include <limits>
+#include <ostream>
 #include <sstream>
+#include <string>
+#include <utility>
 
 namespace walkcompass::report {
 namespace {
@@ -93,38 +96,55 @@ std::string xml_escape(std::string_view text) {
   return out;
 }
 
-std::string svg_plot(const Plot& plot, const std::vector<Series>& series) {
-  // Legend entries, laid out in rows under the title.
+namespace {
+
+// Legend entries, laid out in rows under the title.
+struct Legend {
   struct Entry {
     std::string label, color;
     bool dashed = false, points = false, band = false;
   };
   std::vector<Entry> entries;
+  std::vector<std::pair<double, int>> pos;  // px x offset, row
+  int rows = 0;
+};
+
+Legend layout_legend(const Plot& plot, const std::vector<Series>& series) {
+  Legend l;
   if (!plot.shaded_label.empty() && !plot.shaded.empty())
-    entries.push_back({plot.shaded_label, plot.shaded_color, false, false, true});
+    l.entries.push_back({plot.shaded_label, plot.shaded_color, false, false, true});
   for (const auto& s : series)
     if (!s.label.empty())
-      entries.push_back({s.label, s.color, s.dashed, s.style == Series::Style::points, false});
+      l.entries.push_back({s.label, s.color, s.dashed, s.style == Series::Style::points, false});
   const double avail = plot.width - kLeft - kRight;
-  std::vector<std::pair<double, int>> pos;  // x offset, row
   double x = 0.0;
   int row = 0;
-  for (const auto& e : entries) {
+  for (const auto& e : l.entries) {
     const double w = 28.0 + kCharWidth * static_cast<double>(e.label.size()) + 16.0;
     if (x > 0.0 && x + w > avail) {
       x = 0.0;
       ++row;
     }
-    pos.emplace_back(x, row);
+    l.pos.emplace_back(x, row);
     x += w;
   }
-  const int rows = entries.empty() ? 0 : row + 1;
-  const double top = kLegendTop + kLegendRow * rows + 8.0;
-  const double plot_w = std::max(10.0, plot.width - kLeft - kRight);
-  const double plot_h = std::max(10.0, plot.height - top - kBottom);
+  l.rows = l.entries.empty() ? 0 : row + 1;
+  return l;
+}
 
-  // Ranges.
+// The plot area (px) and the data ranges and ticks it shows.
+struct Frame {
+  double x0 = 0.0, y0 = 0.0, plot_w = 0.0, plot_h = 0.0;  // px
   Range xr, yr;
+  std::vector<double> xt, yt;
+  [[nodiscard]] double sx(double v) const { return x0 + (v - xr.lo) / (xr.hi - xr.lo) * plot_w; }
+  [[nodiscard]] double sy(double v) const {
+    return y0 + plot_h - (v - yr.lo) / (yr.hi - yr.lo) * plot_h;
+  }
+};
+
+// The data's ranges (finite points and shaded spans), with the plot's fixed limits.
+void data_ranges(const Plot& plot, const std::vector<Series>& series, Range& xr, Range& yr) {
   for (const auto& s : series) {
     const std::size_t n = std::min(s.x.size(), s.y.size());
     for (std::size_t i = 0; i < n; ++i) {
@@ -145,52 +165,71 @@ std::string svg_plot(const Plot& plot, const std::vector<Series>& series) {
   if (plot.y_max) yr.hi = *plot.y_max;
   if (xr.hi - xr.lo < 1e-12) { xr.lo -= 0.5; xr.hi += 0.5; }
   if (yr.hi - yr.lo < 1e-12) { yr.lo -= 0.5; yr.hi += 0.5; }
-  std::vector<double> xt = plot.x_ticks, yt = plot.y_ticks;
-  if (plot.equal_aspect) {
-    // A margin, then the shorter side widened so that one unit is as long on both axes.
-    const double mx = 0.04 * (xr.hi - xr.lo), my = 0.04 * (yr.hi - yr.lo);
-    xr.lo -= mx; xr.hi += mx; yr.lo -= my; yr.hi += my;
-    const double sx = plot_w / (xr.hi - xr.lo), sy = plot_h / (yr.hi - yr.lo);
-    if (sx > sy) {
-      const double half = 0.5 * plot_w / sy, c = 0.5 * (xr.lo + xr.hi);
-      xr = {c - half, c + half};
-    } else {
-      const double half = 0.5 * plot_h / sx, c = 0.5 * (yr.lo + yr.hi);
-      yr = {c - half, c + half};
-    }
-    auto inside = [](std::vector<double> t, const Range& r) {
-      std::erase_if(t, [&](double v) { return v < r.lo - 1e-9 || v > r.hi + 1e-9; });
-      return t;
-    };
-    if (xt.empty()) xt = inside(nice_ticks(xr.lo, xr.hi, 8), xr);
-    if (yt.empty()) yt = inside(nice_ticks(yr.lo, yr.hi, 6), yr);
-  } else {
-    auto widen = [](Range& r, std::vector<double>& t, bool fixed_lo, bool fixed_hi, int n) {
-      if (!t.empty()) return;
-      // A 3% margin, which does not carry a range that starts at or above 0 below 0.
-      const double m = 0.03 * (r.hi - r.lo);
-      const double lo = r.lo >= 0.0 ? std::max(0.0, r.lo - m) : r.lo - m;
-      t = nice_ticks(fixed_lo ? r.lo : lo, fixed_hi ? r.hi : r.hi + m, n);
-      if (!fixed_lo) r.lo = std::min(r.lo, t.front());
-      if (!fixed_hi) r.hi = std::max(r.hi, t.back());
-      std::erase_if(t, [&](double v) { return v < r.lo - 1e-9 || v > r.hi + 1e-9; });
-    };
-    widen(xr, xt, plot.x_min.has_value(), plot.x_max.has_value(), 8);
-    widen(yr, yt, plot.y_min.has_value(), plot.y_max.has_value(), 6);
-  }
-  const double x0 = kLeft, y0 = top;
-  auto sx = [&](double v) { return x0 + (v - xr.lo) / (xr.hi - xr.lo) * plot_w; };
-  auto sy = [&](double v) { return y0 + plot_h - (v - yr.lo) / (yr.hi - yr.lo) * plot_h; };
+}
 
-  std::ostringstream o;
-  const std::string clip = xml_escape(plot.id) + "-area";
+// Equal aspect: a margin, then the shorter side widened so that one unit is as long on both
+// axes; ticks inside the ranges.
+void equal_aspect_axes(Frame& f) {
+  Range& xr = f.xr;
+  Range& yr = f.yr;
+  const double mx = 0.04 * (xr.hi - xr.lo), my = 0.04 * (yr.hi - yr.lo);
+  xr.lo -= mx; xr.hi += mx; yr.lo -= my; yr.hi += my;
+  const double sx = f.plot_w / (xr.hi - xr.lo), sy = f.plot_h / (yr.hi - yr.lo);
+  if (sx > sy) {
+    const double half = 0.5 * f.plot_w / sy, c = 0.5 * (xr.lo + xr.hi);
+    xr = {c - half, c + half};
+  } else {
+    const double half = 0.5 * f.plot_h / sx, c = 0.5 * (yr.lo + yr.hi);
+    yr = {c - half, c + half};
+  }
+  auto inside = [](std::vector<double> t, const Range& r) {
+    std::erase_if(t, [&](double v) { return v < r.lo - 1e-9 || v > r.hi + 1e-9; });
+    return t;
+  };
+  if (f.xt.empty()) f.xt = inside(nice_ticks(xr.lo, xr.hi, 8), xr);
+  if (f.yt.empty()) f.yt = inside(nice_ticks(yr.lo, yr.hi, 6), yr);
+}
+
+// Without given ticks: a 3% margin (which does not carry a range that starts at or above 0
+// below 0), widened to the nice ticks where the limit is not fixed.
+void widen_to_ticks(Range& r, std::vector<double>& t, bool fixed_lo, bool fixed_hi, int n) {
+  if (!t.empty()) return;
+  const double m = 0.03 * (r.hi - r.lo);
+  const double lo = r.lo >= 0.0 ? std::max(0.0, r.lo - m) : r.lo - m;
+  t = nice_ticks(fixed_lo ? r.lo : lo, fixed_hi ? r.hi : r.hi + m, n);
+  if (!fixed_lo) r.lo = std::min(r.lo, t.front());
+  if (!fixed_hi) r.hi = std::max(r.hi, t.back());
+  std::erase_if(t, [&](double v) { return v < r.lo - 1e-9 || v > r.hi + 1e-9; });
+}
+
+Frame frame_of(const Plot& plot, const std::vector<Series>& series, int legend_rows) {
+  Frame f;
+  const double top = kLegendTop + kLegendRow * legend_rows + 8.0;
+  f.plot_w = std::max(10.0, plot.width - kLeft - kRight);
+  f.plot_h = std::max(10.0, plot.height - top - kBottom);
+  data_ranges(plot, series, f.xr, f.yr);
+  f.xt = plot.x_ticks;
+  f.yt = plot.y_ticks;
+  if (plot.equal_aspect) {
+    equal_aspect_axes(f);
+  } else {
+    widen_to_ticks(f.xr, f.xt, plot.x_min.has_value(), plot.x_max.has_value(), 8);
+    widen_to_ticks(f.yr, f.yt, plot.y_min.has_value(), plot.y_max.has_value(), 6);
+  }
+  f.x0 = kLeft;
+  f.y0 = top;
+  return f;
+}
+
+// The <svg> element's start, its title, the clip path and the background.
+void write_head(std::ostream& o, const Plot& plot, const Frame& f, const std::string& clip) {
   o << "<svg xmlns=\"http://www.w3.org/2000/svg\" class=\"plot\" role=\"img\" width=\""
     << px(plot.width) << "\" height=\"" << px(plot.height) << "\" viewBox=\"0 0 "
     << px(plot.width) << ' ' << px(plot.height) << "\" aria-label=\"" << xml_escape(plot.title)
     << "\" font-family=\"sans-serif\" font-size=\"12\">\n";
   o << "<title>" << xml_escape(plot.title) << "</title>\n";
-  o << "<defs><clipPath id=\"" << clip << "\"><rect x=\"" << px(x0) << "\" y=\"" << px(y0)
-    << "\" width=\"" << px(plot_w) << "\" height=\"" << px(plot_h) << "\"/></clipPath></defs>\n";
+  o << "<defs><clipPath id=\"" << clip << "\"><rect x=\"" << px(f.x0) << "\" y=\"" << px(f.y0)
+    << "\" width=\"" << px(f.plot_w) << "\" height=\"" << px(f.plot_h) << "\"/></clipPath></defs>\n";
   o << "<rect width=\"100%\" height=\"100%\" fill=\"white\"/>\n";
   // A title too long for the figure at 15 px is set smaller rather than clipped.
   const double title_px = std::clamp(
@@ -199,18 +238,22 @@ std::string svg_plot(const Plot& plot, const std::vector<Series>& series) {
   o << "<text class=\"title\" x=\"" << px(plot.width / 2) << "\" y=\"" << px(kTitleY)
     << "\" text-anchor=\"middle\" font-size=\"" << px(title_px) << "\" font-weight=\"bold\">"
     << xml_escape(plot.title) << "</text>\n";
-  // Shaded spans, grid, ticks.
+}
+
+// Shaded spans, grid, ticks, the frame and the axis labels.
+void write_axes(std::ostream& o, const Plot& plot, const Frame& f) {
+  const double x0 = f.x0, y0 = f.y0, plot_w = f.plot_w, plot_h = f.plot_h;
   for (const auto& sp : plot.shaded) {
-    const double a = std::clamp(sx(std::min(sp.x0, sp.x1)), x0, x0 + plot_w);
-    const double b = std::clamp(sx(std::max(sp.x0, sp.x1)), x0, x0 + plot_w);
+    const double a = std::clamp(f.sx(std::min(sp.x0, sp.x1)), x0, x0 + plot_w);
+    const double b = std::clamp(f.sx(std::max(sp.x0, sp.x1)), x0, x0 + plot_w);
     if (b - a <= 0.0) continue;
     o << "<rect class=\"shade\" x=\"" << px(a) << "\" y=\"" << px(y0) << "\" width=\""
       << px(std::max(b - a, 0.8)) << "\" height=\"" << px(plot_h) << "\" fill=\""
       << xml_escape(plot.shaded_color) << "\" fill-opacity=\"0.55\"/>\n";
   }
-  const int xd = tick_decimals(xt), yd = tick_decimals(yt);
-  for (const double t : xt) {
-    const double X = sx(t);
+  const int xd = tick_decimals(f.xt), yd = tick_decimals(f.yt);
+  for (const double t : f.xt) {
+    const double X = f.sx(t);
     o << "<line x1=\"" << px(X) << "\" y1=\"" << px(y0) << "\" x2=\"" << px(X) << "\" y2=\""
       << px(y0 + plot_h) << "\" stroke=\"#e0e0e0\"/>";
     o << "<line x1=\"" << px(X) << "\" y1=\"" << px(y0 + plot_h) << "\" x2=\"" << px(X)
@@ -218,8 +261,8 @@ std::string svg_plot(const Plot& plot, const std::vector<Series>& series) {
     o << "<text class=\"tick\" x=\"" << px(X) << "\" y=\"" << px(y0 + plot_h + 18)
       << "\" text-anchor=\"middle\">" << fmt(t, xd) << "</text>\n";
   }
-  for (const double t : yt) {
-    const double Y = sy(t);
+  for (const double t : f.yt) {
+    const double Y = f.sy(t);
     o << "<line x1=\"" << px(x0) << "\" y1=\"" << px(Y) << "\" x2=\"" << px(x0 + plot_w)
       << "\" y2=\"" << px(Y) << "\" stroke=\"#e0e0e0\"/>";
     o << "<line x1=\"" << px(x0 - 5) << "\" y1=\"" << px(Y) << "\" x2=\"" << px(x0) << "\" y2=\""
@@ -235,7 +278,11 @@ std::string svg_plot(const Plot& plot, const std::vector<Series>& series) {
   o << "<text class=\"ylabel\" x=\"0\" y=\"0\" transform=\"translate(16," << px(y0 + plot_h / 2)
     << ") rotate(-90)\" text-anchor=\"middle\" font-size=\"13\">" << xml_escape(plot.y_label)
     << "</text>\n";
-  // Series, clipped to the plot area.
+}
+
+// The series (points or paths broken at non-finite points), clipped to the plot area.
+void write_series(std::ostream& o, const std::vector<Series>& series, const Frame& f,
+                  const std::string& clip) {
   o << "<g clip-path=\"url(#" << clip << ")\">\n";
   for (const auto& s : series) {
     const std::size_t n = std::min(s.x.size(), s.y.size());
@@ -244,7 +291,7 @@ std::string svg_plot(const Plot& plot, const std::vector<Series>& series) {
       o << "<g class=\"series\" fill=\"" << color << "\">";
       for (std::size_t i = 0; i < n; ++i) {
         if (!std::isfinite(s.x[i]) || !std::isfinite(s.y[i])) continue;
-        o << "<circle cx=\"" << px(sx(s.x[i])) << "\" cy=\"" << px(sy(s.y[i])) << "\" r=\""
+        o << "<circle cx=\"" << px(f.sx(s.x[i])) << "\" cy=\"" << px(f.sy(s.y[i])) << "\" r=\""
           << px(s.width) << "\"/>";
       }
       o << "</g>\n";
@@ -258,7 +305,7 @@ std::string svg_plot(const Plot& plot, const std::vector<Series>& series) {
         continue;
       }
       if (pen && s.break_on_wrap && std::abs(s.y[i] - s.y[i - 1]) > 180.0) pen = false;
-      d += (pen ? 'L' : 'M') + px(sx(s.x[i])) + ',' + px(sy(s.y[i]));
+      d += (pen ? 'L' : 'M') + px(f.sx(s.x[i])) + ',' + px(f.sy(s.y[i]));
       pen = true;
     }
     if (d.empty()) continue;
@@ -267,11 +314,13 @@ std::string svg_plot(const Plot& plot, const std::vector<Series>& series) {
       << (s.dashed ? " stroke-dasharray=\"6 4\"" : "") << "/>\n";
   }
   o << "</g>\n";
-  // Legend.
-  for (std::size_t i = 0; i < entries.size(); ++i) {
-    const auto& e = entries[i];
-    const double lx = x0 + pos[i].first;
-    const double ly = kLegendTop + kLegendRow * pos[i].second + 9.0;
+}
+
+void write_legend(std::ostream& o, const Legend& legend, double x0) {
+  for (std::size_t i = 0; i < legend.entries.size(); ++i) {
+    const auto& e = legend.entries[i];
+    const double lx = x0 + legend.pos[i].first;
+    const double ly = kLegendTop + kLegendRow * legend.pos[i].second + 9.0;
     const std::string color = xml_escape(e.color);
     if (e.band) {
       o << "<rect x=\"" << px(lx) << "\" y=\"" << px(ly - 6) << "\" width=\"22\" height=\"12\" "
@@ -287,6 +336,19 @@ std::string svg_plot(const Plot& plot, const std::vector<Series>& series) {
     o << "<text class=\"legend\" x=\"" << px(lx + 28) << "\" y=\"" << px(ly + 4) << "\">"
       << xml_escape(e.label) << "</text>\n";
   }
+}
+
+}  // namespace
+
+std::string svg_plot(const Plot& plot, const std::vector<Series>& series) {
+  const Legend legend = layout_legend(plot, series);
+  const Frame frame = frame_of(plot, series, legend.rows);
+  std::ostringstream o;
+  const std::string clip = xml_escape(plot.id) + "-area";
+  write_head(o, plot, frame, clip);
+  write_axes(o, plot, frame);
+  write_series(o, series, frame, clip);
+  write_legend(o, legend, frame.x0);
   o << "</svg>\n";
   return o.str();
 }

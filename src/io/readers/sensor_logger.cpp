@@ -238,6 +238,127 @@ std::string platform_from_data(const std::string& dir, const Axis& grav, const s
   return platform;
 }
 
+// The platform as stated: Metadata.csv's, else a walkcompass meta.json's "os" in the folder,
+// else Android when TotalAcceleration.csv (Android-only) is there; empty when none says it.
+std::string stated_platform(const std::string& dir, std::string platform,
+                            const std::string& total_path, ReadReport& report) {
+  if (platform != "android" && platform != "ios") {
+    // Not stated by the app: a walkcompass meta.json in the folder may say it ("os").
+    if (const std::string side = join(dir, "meta.json"); is_file(side)) {
+      const std::string os = lower(read_meta_file(side).os);
+      if (os == "android" || os == "ios") {
+        platform = os;
+        report.notes.push_back("platform: " + os + ", from " + side + " (no Metadata.csv platform)");
+      }
+    }
+  }
+  if (platform != "android" && platform != "ios" && is_file(total_path)) {
+    platform = "android";
+    report.notes.push_back("platform: not stated (no Metadata.csv platform): Android "
+                           "(TotalAcceleration.csv is an Android-only file)");
+  }
+  return platform;
+}
+
+// Metadata.csv's "Standardise Units & Frames" setting (any spelling), false when absent.
+bool units_standardised(const std::map<std::string, std::string>& meta) {
+  bool standardised = false;
+  for (const auto& [key, value] : meta) {
+    if (key.find("standardis") != std::string::npos || key.find("standardiz") != std::string::npos) {
+      const std::string v = lower(value);
+      standardised = v == "true" || v == "1" || v == "yes" || v == "on";
+    }
+  }
+  return standardised;
+}
+
+// The export's motion files, as read (TotalAcceleration.csv preferred to Accelerometer.csv +
+// Gravity.csv).
+struct MotionFiles {
+  std::optional<Axis> total, acc, grav, gyro, mag;
+};
+
+MotionFiles read_motion_files(const std::string& dir, const std::string& total_path,
+                              const std::string& acc_path, const std::string& grav_path,
+                              ReadReport& report, const RowPolicy& rows) {
+  MotionFiles m;
+  if (is_file(total_path)) m.total = read_axis_file(total_path, report, rows, "accelerometer");
+  if (is_file(acc_path) && !m.total) m.acc = read_axis_file(acc_path, report, rows, "accelerometer");
+  if (is_file(grav_path) && !m.total) m.grav = read_axis_file(grav_path, report, rows, "gravity");
+  if (is_file(join(dir, "Gyroscope.csv")))
+    m.gyro = read_axis_file(join(dir, "Gyroscope.csv"), report, rows, "gyroscope");
+  if (is_file(join(dir, "Magnetometer.csv")))
+    m.mag = read_axis_file(join(dir, "Magnetometer.csv"), report, rows, "magnetometer");
+  if (!m.total && !(m.acc && m.grav)) {
+    throw InputError(dir, 0,
+                     m.acc ? "Accelerometer.csv is without gravity and there is neither "
+                             "TotalAcceleration.csv nor Gravity.csv to restore it"
+                           : "no TotalAcceleration.csv or Accelerometer.csv + Gravity.csv");
+  }
+  return m;
+}
+
+// ns since the Unix epoch of the first motion sample (0 when there is none).
+std::int64_t first_motion_ns(const MotionFiles& m) {
+  std::int64_t t0 = 0;
+  bool have_t0 = false;
+  for (const auto* a : {&m.total, &m.acc, &m.grav, &m.gyro, &m.mag}) {
+    if (!*a || (*a)->ns.empty()) continue;
+    const std::int64_t first = *std::min_element((*a)->ns.begin(), (*a)->ns.end());
+    t0 = have_t0 ? std::min(t0, first) : first;
+    have_t0 = true;
+  }
+  return t0;
+}
+
+// The accelerometer with gravity: TotalAcceleration.csv, or Accelerometer.csv + Gravity.csv
+// (interpolated at the accelerometer's times), times `acc_sign`.
+void add_accelerometer(const MotionFiles& m, std::int64_t t0, double acc_sign,
+                       const std::string& acc_path, const std::string& grav_path, Trace& trace,
+                       ReadReport& report) {
+  if (m.total) {
+    trace.accelerometer = to_samples(*m.total, SensorKind::accelerometer, t0, acc_sign);
+    report.units.push_back("TotalAcceleration.csv: m/s^2 with gravity, columns z,y,x");
+    if (is_file(acc_path)) report.ignored.push_back("Accelerometer.csv: without gravity: not used");
+    if (is_file(grav_path)) report.ignored.push_back("Gravity.csv: not needed (TotalAcceleration.csv)");
+    return;
+  }
+  auto a = to_samples(*m.acc, SensorKind::accelerometer, t0, acc_sign);
+  auto g = to_samples(*m.grav, SensorKind::accelerometer, t0, acc_sign);
+  sort_noting(g, "gravity", report);
+  sort_noting(a, "accelerometer", report);
+  std::size_t hint = 0;
+  std::size_t exact = 0;
+  if (g.empty()) throw InputError(grav_path, 0, "no data rows: gravity is needed to restore the accelerometer");
+  for (auto& s : a) {
+    s.v += interpolate(g, s.t, hint);
+    if (g[std::min(hint, g.size() - 1)].t == s.t) ++exact;
+  }
+  trace.accelerometer = std::move(a);
+  report.units.push_back("Accelerometer.csv: m/s^2 WITHOUT gravity, columns z,y,x");
+  report.units.push_back("Gravity.csv: m/s^2, columns z,y,x");
+  report.notes.push_back("accelerometer: gravity added back: Accelerometer.csv + Gravity.csv (" +
+                         std::to_string(exact) + " of " + std::to_string(trace.accelerometer.size()) +
+                         " at equal times, the others linearly interpolated)");
+}
+
+// The folder's other CSV files, listed as not used (sorted).
+void list_unused_files(const std::string& dir, const Trace& trace, ReadReport& report) {
+  std::error_code ec;
+  std::vector<std::string> others;
+  for (const auto& e : fs::directory_iterator(dir, ec)) {
+    const std::string n = e.path().filename().string();
+    if (!e.is_regular_file() || e.path().extension() != ".csv") continue;
+    if (n == "TotalAcceleration.csv" || n == "Accelerometer.csv" || n == "Gravity.csv" ||
+        n == "Gyroscope.csv" || n == "Magnetometer.csv" || n == "Metadata.csv" ||
+        (n == "Location.csv" && trace.meta.location))
+      continue;
+    others.push_back(n + ": not used");
+  }
+  std::sort(others.begin(), others.end());
+  report.ignored.insert(report.ignored.end(), others.begin(), others.end());
+}
+
 }  // namespace
 
 Trace read_sensor_logger(const std::string& dir, ReadReport& report, const RowPolicy& rows) {
@@ -256,88 +377,24 @@ Trace read_sensor_logger(const std::string& dir, ReadReport& report, const RowPo
   const std::string total_path = join(dir, "TotalAcceleration.csv");
   const std::string acc_path = join(dir, "Accelerometer.csv");
   const std::string grav_path = join(dir, "Gravity.csv");
-  std::string platform = lower(get("platform"));
-  if (platform != "android" && platform != "ios") {
-    // Not stated by the app: a walkcompass meta.json in the folder may say it ("os").
-    if (const std::string side = join(dir, "meta.json"); is_file(side)) {
-      const std::string os = lower(read_meta_file(side).os);
-      if (os == "android" || os == "ios") {
-        platform = os;
-        report.notes.push_back("platform: " + os + ", from " + side + " (no Metadata.csv platform)");
-      }
-    }
-  }
-  if (platform != "android" && platform != "ios" && is_file(total_path)) {
-    platform = "android";
-    report.notes.push_back("platform: not stated (no Metadata.csv platform): Android "
-                           "(TotalAcceleration.csv is an Android-only file)");
-  }
-  bool standardised = false;
-  for (const auto& [key, value] : meta) {
-    if (key.find("standardis") != std::string::npos || key.find("standardiz") != std::string::npos) {
-      const std::string v = lower(value);
-      standardised = v == "true" || v == "1" || v == "yes" || v == "on";
-    }
-  }
+  std::string platform = stated_platform(dir, lower(get("platform")), total_path, report);
+  const bool standardised = units_standardised(meta);
   trace.meta.device = get("device name");
   trace.meta.trace = fs::path(dir).filename().string();
   if (trace.meta.trace.empty()) trace.meta.trace = fs::path(dir).parent_path().filename().string();
 
-  std::optional<Axis> total, acc, grav, gyro, mag;
-  if (is_file(total_path)) total = read_axis_file(total_path, report, rows, "accelerometer");
-  if (is_file(acc_path) && !total) acc = read_axis_file(acc_path, report, rows, "accelerometer");
-  if (is_file(grav_path) && !total) grav = read_axis_file(grav_path, report, rows, "gravity");
-  if (is_file(join(dir, "Gyroscope.csv")))
-    gyro = read_axis_file(join(dir, "Gyroscope.csv"), report, rows, "gyroscope");
-  if (is_file(join(dir, "Magnetometer.csv")))
-    mag = read_axis_file(join(dir, "Magnetometer.csv"), report, rows, "magnetometer");
-  if (!total && !(acc && grav)) {
-    throw InputError(dir, 0,
-                     acc ? "Accelerometer.csv is without gravity and there is neither "
-                           "TotalAcceleration.csv nor Gravity.csv to restore it"
-                         : "no TotalAcceleration.csv or Accelerometer.csv + Gravity.csv");
-  }
+  const MotionFiles m = read_motion_files(dir, total_path, acc_path, grav_path, report, rows);
   // Clock: t = 0 at the first motion sample.
-  std::int64_t t0 = 0;
-  bool have_t0 = false;
-  for (const auto* a : {&total, &acc, &grav, &gyro, &mag}) {
-    if (!*a || (*a)->ns.empty()) continue;
-    const std::int64_t m = *std::min_element((*a)->ns.begin(), (*a)->ns.end());
-    t0 = have_t0 ? std::min(t0, m) : m;
-    have_t0 = true;
-  }
+  const std::int64_t t0 = first_motion_ns(m);
   if (t0 > 0) trace.meta.date_year = decimal_year(static_cast<double>(t0) * 1e-9);
   if (const std::string loc = join(dir, "Location.csv"); is_file(loc)) read_location(loc, trace, report);
   if (platform != "android" && platform != "ios")
-    platform = platform_from_data(dir, *grav, mag, trace.meta, report);
+    platform = platform_from_data(dir, *m.grav, m.mag, trace.meta, report);
   const bool ios = platform == "ios";
   trace.meta.os = platform;
   // iOS without "Standardise Units & Frames": acceleration and gravity have the opposite sign.
   const double acc_sign = ios && !standardised ? -1.0 : 1.0;
-  if (total) {
-    trace.accelerometer = to_samples(*total, SensorKind::accelerometer, t0, acc_sign);
-    report.units.push_back("TotalAcceleration.csv: m/s^2 with gravity, columns z,y,x");
-    if (is_file(acc_path)) report.ignored.push_back("Accelerometer.csv: without gravity: not used");
-    if (is_file(grav_path)) report.ignored.push_back("Gravity.csv: not needed (TotalAcceleration.csv)");
-  } else {
-    auto a = to_samples(*acc, SensorKind::accelerometer, t0, acc_sign);
-    auto g = to_samples(*grav, SensorKind::accelerometer, t0, acc_sign);
-    sort_noting(g, "gravity", report);
-    sort_noting(a, "accelerometer", report);
-    std::size_t hint = 0;
-    std::size_t exact = 0;
-    if (g.empty()) throw InputError(grav_path, 0, "no data rows: gravity is needed to restore the accelerometer");
-    for (auto& s : a) {
-      s.v += interpolate(g, s.t, hint);
-      if (g[std::min(hint, g.size() - 1)].t == s.t) ++exact;
-    }
-    trace.accelerometer = std::move(a);
-    report.units.push_back("Accelerometer.csv: m/s^2 WITHOUT gravity, columns z,y,x");
-    report.units.push_back("Gravity.csv: m/s^2, columns z,y,x");
-    report.notes.push_back("accelerometer: gravity added back: Accelerometer.csv + Gravity.csv (" +
-                           std::to_string(exact) + " of " + std::to_string(trace.accelerometer.size()) +
-                           " at equal times, the others linearly interpolated)");
-  }
+  add_accelerometer(m, t0, acc_sign, acc_path, grav_path, trace, report);
   if (ios && !standardised) {
     report.notes.push_back("accelerometer: iOS sign convention converted (all three axes negated; "
                            "'Standardise Units & Frames' was off or not stated)");
@@ -345,12 +402,12 @@ Trace read_sensor_logger(const std::string& dir, ReadReport& report, const RowPo
     report.notes.push_back("iOS export with 'Standardise Units & Frames' on: already Android "
                            "convention, nothing converted");
   }
-  if (gyro) {
-    trace.gyroscope = to_samples(*gyro, SensorKind::gyroscope, t0, 1.0);
+  if (m.gyro) {
+    trace.gyroscope = to_samples(*m.gyro, SensorKind::gyroscope, t0, 1.0);
     report.units.push_back("Gyroscope.csv: rad/s, Android axes, columns z,y,x");
   }
-  if (mag) {
-    trace.magnetometer = to_samples(*mag, SensorKind::magnetometer, t0, 1.0);
+  if (m.mag) {
+    trace.magnetometer = to_samples(*m.mag, SensorKind::magnetometer, t0, 1.0);
     report.units.push_back("Magnetometer.csv: uT, Android axes, columns z,y,x");
   }
   report.notes.push_back("axes: columns z,y,x reordered to x,y,z");
@@ -360,19 +417,7 @@ Trace read_sensor_logger(const std::string& dir, ReadReport& report, const RowPo
   sort_noting(trace.magnetometer, "magnetometer", report);
   report.clock = "time (ns since the Unix epoch) minus the first motion sample's (" +
                  std::to_string(t0) + " ns), in s";
-  std::error_code ec;
-  std::vector<std::string> others;
-  for (const auto& e : fs::directory_iterator(dir, ec)) {
-    const std::string n = e.path().filename().string();
-    if (!e.is_regular_file() || e.path().extension() != ".csv") continue;
-    if (n == "TotalAcceleration.csv" || n == "Accelerometer.csv" || n == "Gravity.csv" ||
-        n == "Gyroscope.csv" || n == "Magnetometer.csv" || n == "Metadata.csv" ||
-        (n == "Location.csv" && trace.meta.location))
-      continue;
-    others.push_back(n + ": not used");
-  }
-  std::sort(others.begin(), others.end());
-  report.ignored.insert(report.ignored.end(), others.begin(), others.end());
+  list_unused_files(dir, trace, report);
   return trace;
 }
 
