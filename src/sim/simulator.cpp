@@ -426,38 +426,63 @@ struct PhonePose {
   std::vector<Quat> att;
 };
 
-// Pass 2: the trunk, the limb that carries the phone and the mount give the phone's pose.
-PhonePose phone_pose(const SimSettings& s, const GaitGrid& g, const Impact& impact,
-                     std::mt19937_64& tremor_rng, const Quat& random_q) {
-  const bool hand_tremor = s.placement == Placement::palm || s.placement == Placement::ear;
-  std::array<SineSum, 6> tremor;  // 3 rotation (rad), 3 displacement (m)
-  for (std::size_t k = 0; k < 3; ++k) tremor[k] = make_sine_sum(tremor_rng, s.tremor_deg * kDeg, 0.5, 3.0);
-  for (std::size_t k = 3; k < 6; ++k) tremor[k] = make_sine_sum(tremor_rng, s.tremor_mm * 1e-3, 1.0, 4.0);
+// Upper arm, m (shoulder to elbow; the forearm is the rest of arm_length_m).
+constexpr double kUpperArm = 0.30;
+// The curve of hip_flexion (its peak at 90% of the stride) is advanced by 4% of a stride: most
+// flexed at 86%, which is what the real front-pocket profiles ask for (within normative variation).
+constexpr double kThighLead = 2.0 * kPi * 0.04;
 
-  const Quat phone_in_carrier =
+// Hip flexion over the stride (phase 0 = heel strike of the phone's leg), a normative curve
+// (Winter) as a Fourier series, scaled by `thigh_scale` (rad per degree of the curve).
+double hip_flexion(double thigh_scale, double p) {
+  return thigh_scale * (9.0 + 16.8 * std::cos(p) - 1.5 * std::sin(p) - 2.31 * std::cos(2.0 * p) -
+                        2.85 * std::sin(2.0 * p) - 0.69 * std::cos(3.0 * p) + 0.56 * std::sin(3.0 * p));
+}
+
+// What phone_pose needs that does not change along the walk.
+struct CarrierModel {
+  bool hand_tremor = false;
+  std::array<SineSum, 6> tremor;  // 3 rotation (rad), 3 displacement (m)
+  Quat phone_in_carrier;          // the mount and the phone's rotation in it
+  double side = 1.0;              // +1: the phone on the right
+  double step_omega = 0.0;        // rad/s
+  double transmission = 1.0;      // translation of the trunk reaching the phone
+  double thigh_scale = 0.0;       // rad per degree of the hip-flexion curve
+  double forearm = 0.0;           // m
+};
+
+CarrierModel carrier_model(const SimSettings& s, std::mt19937_64& tremor_rng, const Quat& random_q) {
+  CarrierModel c;
+  c.hand_tremor = s.placement == Placement::palm || s.placement == Placement::ear;
+  for (std::size_t k = 0; k < 3; ++k) c.tremor[k] = make_sine_sum(tremor_rng, s.tremor_deg * kDeg, 0.5, 3.0);
+  for (std::size_t k = 3; k < 6; ++k) c.tremor[k] = make_sine_sum(tremor_rng, s.tremor_mm * 1e-3, 1.0, 4.0);
+  c.phone_in_carrier =
       (mount_of(s.placement, s.phone_on_right) * rot_z(s.phone_yaw_deg * kDeg) *
        rot_x(s.phone_pitch_deg * kDeg) * rot_y(s.phone_roll_deg * kDeg) *
        (s.random_orientation ? random_q : Quat::Identity()))
           .normalized();
-  const double side = s.phone_on_right ? 1.0 : -1.0;
-  const double step_omega = 2.0 * kPi * s.cadence_steps_per_s;
-  // Translation of the trunk reaching the phone (the rest is absorbed by the arm or the neck).
-  const double transmission = s.placement == Placement::palm  ? s.palm_transmission
-                              : s.placement == Placement::ear   ? s.ear_transmission
-                              : s.placement == Placement::swing ? s.swing_transmission
-                                                                : 1.0;
-  // Hip flexion over the stride (phase 0 = heel strike of the phone's leg), a normative curve
-  // (Winter) as a Fourier series, scaled by thigh_swing_deg / 16.9 (first harmonic), rad.
-  const double thigh_scale = s.thigh_swing_deg / 16.87 * kDeg;
-  auto hip_flexion = [&](double p) {
-    return thigh_scale * (9.0 + 16.8 * std::cos(p) - 1.5 * std::sin(p) - 2.31 * std::cos(2.0 * p) -
-                          2.85 * std::sin(2.0 * p) - 0.69 * std::cos(3.0 * p) + 0.56 * std::sin(3.0 * p));
-  };
-  // The curve (its peak at 90% of the stride) is advanced by 4% of a stride: most flexed at 86%,
-  // which is what the real front-pocket profiles ask for (within normative variation).
-  constexpr double kThighLead = 2.0 * kPi * 0.04;
-  constexpr double kUpperArm = 0.30;
-  const double forearm = std::max(0.05, s.arm_length_m - kUpperArm);
+  c.side = s.phone_on_right ? 1.0 : -1.0;
+  c.step_omega = 2.0 * kPi * s.cadence_steps_per_s;
+  // The rest of the trunk's translation is absorbed by the arm or the neck.
+  c.transmission = s.placement == Placement::palm  ? s.palm_transmission
+                   : s.placement == Placement::ear   ? s.ear_transmission
+                   : s.placement == Placement::swing ? s.swing_transmission
+                                                     : 1.0;
+  // Scaled by thigh_swing_deg / 16.9 (the curve's first harmonic).
+  c.thigh_scale = s.thigh_swing_deg / 16.87 * kDeg;
+  c.forearm = std::max(0.05, s.arm_length_m - kUpperArm);
+  return c;
+}
+
+// Pass 2: the trunk, the limb that carries the phone and the mount give the phone's pose.
+PhonePose phone_pose(const SimSettings& s, const GaitGrid& g, const Impact& impact,
+                     std::mt19937_64& tremor_rng, const Quat& random_q) {
+  const CarrierModel c = carrier_model(s, tremor_rng, random_q);
+  const bool hand_tremor = c.hand_tremor;
+  const std::array<SineSum, 6>& tremor = c.tremor;
+  const Quat& phone_in_carrier = c.phone_in_carrier;
+  const double side = c.side, step_omega = c.step_omega, transmission = c.transmission;
+  const double forearm = c.forearm;
 
   PhonePose pose{std::vector<Vec3>(g.n), std::vector<Quat>(g.n)};
   for (std::size_t i = 0; i < g.n; ++i) {
@@ -499,7 +524,7 @@ PhonePose phone_pose(const SimSettings& s, const GaitGrid& g, const Impact& impa
         p = ground + heading_q * (transmission * gait + s.palm_offset_m) + tremor_pos;
         break;
       case Placement::pocket: {
-        const double thigh = env * hip_flexion(ph + kThighLead);  // flexion: the knee forward
+        const double thigh = env * hip_flexion(c.thigh_scale, ph + kThighLead);  // flexion: the knee forward
         carrier = trunk * rot_x(thigh);
         p = pelvis + trunk * Vec3(side * kHipHalfWidth, 0.0, 0.0) +
             carrier * Vec3(0.0, kPocketForward, -s.pocket_depth_m);

@@ -18,6 +18,63 @@ namespace walkcompass::cli {
 namespace {
 /// Gap resets reported one by one on stderr; beyond, only counted (bounded output).
 constexpr std::size_t kGapMessages = 10;
+
+// The recording: a native trace's meta.json only (its samples are streamed), else the whole
+// recording read and converted (what was converted said on `log`).
+Trace open_recording(const std::string& path, bool native, io::ReadOptions& ropts,
+                     io::ReadReport& report, std::ostream* log) {
+  Trace trace;
+  if (native) {
+    trace.meta = io::read_meta(path);
+    if (log) *log << "walkcompass: " << path << ": walkcompass trace (streamed)\n";
+  } else {
+    ropts.report = &report;
+    trace = io::read_recording(path, ropts);
+    if (log && report.format == io::RecordingFormat::walkcompass) {
+      *log << "walkcompass: " << path << ": walkcompass trace (read whole for --smooth)\n";
+    } else if (log) {
+      *log << "walkcompass: " << path << ": " << io::to_string(report.format) << " recording\n";
+      for (const auto& note : report.notes) *log << "walkcompass:   converted: " << note << '\n';
+      for (const auto& ig : report.ignored) *log << "walkcompass:   not used: " << ig << '\n';
+    }
+  }
+  return trace;
+}
+
+// The estimator's settings for the recording, after the site policy's checks and warnings.
+EstimatorSettings site_settings(const std::string& path, const EstimatorOptions& options,
+                                const Trace& trace, std::ostream* log) {
+  // The site policy (docs/bad-input.md, "Site"): --date as meta.json's date; a date the
+  // magnetic model does not cover is used with one warning.
+  std::optional<double> year = trace.meta.date_year;
+  if (!options.date.empty()) {
+    year = geomag::parse_decimal_year(options.date);
+    if (year && !(*year >= io::kSiteYearMin && *year <= io::kSiteYearMax))
+      throw InputError("--date", 0, "'" + options.date + "' is not a date between 1900 and 2100");
+  }
+  if (options.alt_km && !(*options.alt_km * 1e3 >= io::kSiteAltMinM &&
+                          *options.alt_km * 1e3 <= io::kSiteAltMaxM))
+    throw InputError("--alt-km", 0, "height outside -1..850 km (the magnetic model's range)");
+  const bool have_site = trace.meta.location || (options.lat_deg && options.lon_deg);
+  if (log && year && have_site)
+    if (const auto warning = io::site_date_warning(*year))
+      *log << "walkcompass: warning: " << path << ": " << *warning << '\n';
+  EstimatorSettings settings = make_settings(options, trace.meta, /*quiet=*/true);
+  if (log && !settings.global.have_declination) {
+    // Exactly what is missing, and what supplies it.
+    const char* missing =
+        !have_site && !year
+            ? "no site location and no date of the recording (meta.json \"location\" and "
+              "\"date\", or --lat --lon --date)"
+        : !have_site
+            ? "no site location (meta.json \"location\", --lat --lon, or the export's "
+              "Location.csv: switch on the app's location sensor)"
+            : "no date of the recording (meta.json \"date\" or --date)";
+    *log << "walkcompass: " << path << ": " << missing
+         << ": headings are relative to MAGNETIC north\n";
+  }
+  return settings;
+}
 }  // namespace
 
 RunSummary run_trace(const std::string& path, const EstimatorOptions& options,
@@ -35,50 +92,8 @@ RunSummary run_trace(const std::string& path, const EstimatorOptions& options,
   ropts.strict = strict;
   ropts.summary = input ? input : &local_summary;
   if (columns) ropts.columns = *columns;
-  Trace trace;
-  if (native) {
-    trace.meta = io::read_meta(path);
-    if (log) *log << "walkcompass: " << path << ": walkcompass trace (streamed)\n";
-  } else {
-    ropts.report = &report;
-    trace = io::read_recording(path, ropts);
-    if (log && report.format == io::RecordingFormat::walkcompass) {
-      *log << "walkcompass: " << path << ": walkcompass trace (read whole for --smooth)\n";
-    } else if (log) {
-      *log << "walkcompass: " << path << ": " << io::to_string(report.format) << " recording\n";
-      for (const auto& note : report.notes) *log << "walkcompass:   converted: " << note << '\n';
-      for (const auto& ig : report.ignored) *log << "walkcompass:   not used: " << ig << '\n';
-    }
-  }
-  // The site policy (docs/bad-input.md, "Site"): --date as meta.json's date; a date the
-  // magnetic model does not cover is used with one warning.
-  std::optional<double> year = trace.meta.date_year;
-  if (!options.date.empty()) {
-    year = geomag::parse_decimal_year(options.date);
-    if (year && !(*year >= io::kSiteYearMin && *year <= io::kSiteYearMax))
-      throw InputError("--date", 0, "'" + options.date + "' is not a date between 1900 and 2100");
-  }
-  if (options.alt_km && !(*options.alt_km * 1e3 >= io::kSiteAltMinM &&
-                          *options.alt_km * 1e3 <= io::kSiteAltMaxM))
-    throw InputError("--alt-km", 0, "height outside -1..850 km (the magnetic model's range)");
-  const bool have_site = trace.meta.location || (options.lat_deg && options.lon_deg);
-  if (log && year && have_site)
-    if (const auto warning = io::site_date_warning(*year))
-      *log << "walkcompass: warning: " << path << ": " << *warning << '\n';
-  const EstimatorSettings settings = make_settings(options, trace.meta, /*quiet=*/true);
-  if (log && !settings.global.have_declination) {
-    // Exactly what is missing, and what supplies it.
-    const char* missing =
-        !have_site && !year
-            ? "no site location and no date of the recording (meta.json \"location\" and "
-              "\"date\", or --lat --lon --date)"
-        : !have_site
-            ? "no site location (meta.json \"location\", --lat --lon, or the export's "
-              "Location.csv: switch on the app's location sensor)"
-            : "no date of the recording (meta.json \"date\" or --date)";
-    *log << "walkcompass: " << path << ": " << missing
-         << ": headings are relative to MAGNETIC north\n";
-  }
+  const Trace trace = open_recording(path, native, ropts, report, log);
+  const EstimatorSettings settings = site_settings(path, options, trace, log);
   Estimator est(settings);
   RunSummary sum;
   std::ostream& out = open_output();
