@@ -53,3 +53,17 @@ set_tests_properties(layers.core_includes PROPERTIES LABELS unit
 
 # `walkcompass report` in headless Chromium, the JSON of info and batch (label "report").
 add_subdirectory(report)
+
+# Function length: no non-test function over 100 lines (scripts/long_functions.py), and the
+# scan itself checked on a fixed source.
+find_package(Python3 COMPONENTS Interpreter)
+if(Python3_Interpreter_FOUND)
+  add_test(NAME style.long_functions
+    COMMAND ${Python3_EXECUTABLE} ${PROJECT_SOURCE_DIR}/scripts/long_functions.py)
+  add_test(NAME style.long_functions_self_test
+    COMMAND ${Python3_EXECUTABLE} ${PROJECT_SOURCE_DIR}/scripts/long_functions.py --self-test)
+  set_tests_properties(style.long_functions PROPERTIES LABELS unit
+    PASS_REGULAR_EXPRESSION "none over 100 lines")
+  set_tests_properties(style.long_functions_self_test PROPERTIES LABELS unit
+    PASS_REGULAR_EXPRESSION "self-test passed")
+endif()
