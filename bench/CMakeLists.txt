@@ -1,5 +1,5 @@
 # Benchmarks (Google Benchmark): scripts/bench.sh builds them in Release, runs them and writes the
-# table of docs/performance.md.
+# table of docs/research/speed.md.
 find_package(benchmark REQUIRED)
 
 add_executable(walkcompass_bench pipeline_bench.cpp alloc_counter.cpp)

@@ -1,5 +1,6 @@
 #!/usr/bin/env bash
-# Regenerates the accuracy tables of docs/accuracy.md from the corpus (../shared/data/real or
+# Regenerates the tables in docs/accuracy/ (quoted by docs/accuracy-summary.md and
+# docs/research/local-direction.md) from the corpus (../shared/data/real or
 # $WALKCOMPASS_CORPUS). Usage: bash scripts/accuracy.sh [BUILD_DIR]
 set -euo pipefail
 cd "$(dirname "$0")/.."

@@ -1,6 +1,6 @@
 #!/usr/bin/env bash
 # Builds Release, runs the benchmarks (bench/pipeline_bench.cpp) and the end-to-end timing of
-# `walkcompass run` on a simulated 1-hour 100 Hz walk, and prints the table of docs/performance.md.
+# `walkcompass run` on a simulated 1-hour 100 Hz walk, and prints the table of docs/research/speed.md.
 #
 #   bash scripts/bench.sh            (environment: BUILD=build-release REPS=5 TRACE=/tmp/wc_1h
 #                                     RUNS=5 PIN_CPU=0; results kept in $BUILD/bench-results/)

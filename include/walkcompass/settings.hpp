@@ -16,7 +16,7 @@ struct EstimatorSettings {
   LocalDirectionSettings local;
   PlacementSettings placement;
   /// Global heading (paper section 4.3). The default north source is the robust window fit:
-  /// on the corpus its north was the most accurate (docs/global.md, "Robust window").
+  /// on the corpus its north was the most accurate (docs/research/north.md, "Robust window").
   GlobalDirectionSettings global;
   double history = 5.0;      ///< s, samples kept for the step windows (bounds the memory)
   double gap_reset = 1.0;    ///< s, a gap longer than this in any sensor resets the state

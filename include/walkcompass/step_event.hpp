@@ -37,7 +37,7 @@ struct StepEvent {
   std::optional<Vec3> local;
   Vec3 gravity_dir = Vec3::UnitZ();  ///< unit "up" (opposite of gravity) in the device frame at t
   /// deg, 1-sigma of `local`: from the spread of the steps the median filter combined (their
-  /// median angle from the result, scaled; docs/global.md "Honest sigma"). Empty without `local`.
+  /// median angle from the result, scaled; docs/research/north.md "Honest sigma"). Empty without `local`.
   std::optional<double> local_sigma_deg;
   double step_period = 0.0;          ///< s, current cadence estimate (time between heel strikes)
   double impact = 0.0;               ///< m/s^2, height of the heel-strike peak

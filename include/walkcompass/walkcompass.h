@@ -75,11 +75,11 @@ typedef enum wc_placement {
 
 /** Which local-direction rules are used. */
 typedef enum wc_method {
-  WC_METHOD_HWA = 0,   /**< rules corrected by the human-walk analysis (default, docs/hwa.md) */
+  WC_METHOD_HWA = 0,   /**< rules corrected by the human-walk analysis (default, docs/research/human-walk-analysis.md) */
   WC_METHOD_PAPER = 1  /**< the MobiSys 2014 paper's rules as written */
 } wc_method;
 
-/** Where north comes from for heading_deg (docs/global.md compares them on the corpus). */
+/** Where north comes from for heading_deg (docs/research/north.md compares them on the corpus). */
 typedef enum wc_north_source {
   WC_NORTH_ROBUST = 0,        /**< robust fit over the last 60 s of compass readings; steps in the palm take the complementary filter's north (default) */
   WC_NORTH_TRACKING = 1,      /**< gyro + compass filter that also learns the gyroscope's drift */

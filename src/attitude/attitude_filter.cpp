@@ -12,7 +12,7 @@ constexpr double kGravity = 9.80665;  // m/s^2
 // with h = |theta|/2. Per sample the rotation is small (|h| < 0.1 rad up to 20 rad/s at 100 Hz):
 // there cos h and sin(h)/h are their Taylor series up to h^8, whose truncation error (< 3e-17)
 // is below the rounding of a double, so the quaternion agrees with the sincos form to ~1e-16
-// without a square root, a division or sincos (docs/performance.md). Larger rotations take the
+// without a square root, a division or sincos (docs/research/speed.md). Larger rotations take the
 // exact form.
 //
 // The exact form is out of line so that the Taylor path inlines into both updates: called, the
@@ -57,7 +57,7 @@ Quat renormalised(const Quat& q) {
 
 // The rotation that takes the measured up onto +z, out of line: inlined, Quat::FromTwoVectors
 // (with its SVD for opposite vectors) gave update_accelerometer a ~1 kB stack frame and spills on
-// the path every sample takes (docs/performance.md).
+// the path every sample takes (docs/research/speed.md).
 [[gnu::noinline, gnu::cold]] Quat levelling_rotation(const Vec3& measured_up) {
   return Quat::FromTwoVectors(measured_up, Vec3::UnitZ());
 }
@@ -88,7 +88,7 @@ void AttitudeFilter::update_gyroscope(double t, const Vec3& rate) {
       correction_.setZero();
       // The product of unit quaternions leaves |q| within ~1e-16 of 1, so it is renormalised
       // every few steps only: a Newton step less per sample on the attitude's serial dependency
-      // chain (docs/performance.md; unit test: |q| stays within 1e-14 of 1).
+      // chain (docs/research/speed.md; unit test: |q| stays within 1e-14 of 1).
       if (++unnormalised_steps_ >= kMaxUnnormalisedSteps) {
         q_ = renormalised(q_);
         unnormalised_steps_ = 0;

@@ -28,7 +28,7 @@ constexpr double kWindowMargin = 0.5;
 constexpr double kPlacementDecisionInterval = 0.1;  // s between placement decisions
 
 // Fixed memory: every buffer of the estimator is allocated once, in the constructor, and push()
-// and poll() never allocate (docs/performance.md, "Fixed memory").
+// and poll() never allocate (docs/research/speed.md, "Fixed memory").
 //
 // The accelerometer history holds `settings.history` seconds at up to this rate (Hz): 2,502
 // samples of 64 B for the default 5 s (phones typically deliver 50-200 Hz; the fastest modes
@@ -46,7 +46,7 @@ constexpr std::size_t kMaxPendingSteps = 32;
 constexpr std::size_t kMaxQueuedEvents = 512;
 // The window is a view into the history: when it wraps around the ring's end it is copied into
 // a scratch vector reserved at construction (true: keep the history contiguous by storing every
-// sample twice instead; measured in docs/performance.md).
+// sample twice instead; measured in docs/research/speed.md).
 constexpr bool kMirrorHistory = false;
 
 std::size_t history_capacity(double history_s) {
@@ -222,7 +222,7 @@ struct Estimator::Impl {
     buffer.push_back(ls);
 
     // The classifier's features change slowly (4 s averages): deciding a few times a second
-    // instead of at every sample saves ~16% of the per-sample cost (docs/performance.md).
+    // instead of at every sample saves ~16% of the per-sample cost (docs/research/speed.md).
     if (t - placement_decided_t >= kPlacementDecisionInterval || t < placement_decided_t) {
       placement = current_placement();
       placement_decided_t = t;

@@ -159,7 +159,7 @@ TEST(PalmAxisPrior, AVeryBouncingPhoneHeldLandscapeIsTakenForPortrait) {
 }
 
 TEST(PalmAxisPrior, ABouncingPhoneHeldOffSquareIsPulledToo) {
-  // The price (docs/accuracy.md, "ms-ilc palm"): the same bouncing walk with an exact vertical
+  // The price (docs/research/local-direction.md, "ms-ilc palm"): the same bouncing walk with an exact vertical
   // and the phone held 15 deg off square. The estimate is right, but its offset is within what
   // an unseen error of the vertical could make, so the default takes the screen axis.
   const Trace trace = bouncing_palm_walk(15.0, 0.0);

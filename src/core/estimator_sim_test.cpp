@@ -1,5 +1,5 @@
 // The estimator on simulated walks with exact truth: convergence after a U-turn and the sign when
-// walking backward (the accuracy targets of docs/accuracy.md), every placement, phone at a random orientation.
+// walking backward (the accuracy targets of docs/research/local-direction.md), every placement, phone at a random orientation.
 #include <gtest/gtest.h>
 
 #include <algorithm>
@@ -79,7 +79,7 @@ TEST_P(EstimatorSim, ConvergesWithinThreeStepsAfterUTurn) {
 
 TEST_P(EstimatorSim, SignRightWalkingBackward) {
   if (GetParam() == Placement::swing)
-    GTEST_SKIP() << "known limit (docs/accuracy.md): in the swinging hand the sign comes from the "
+    GTEST_SKIP() << "known limit (docs/research/local-direction.md): in the swinging hand the sign comes from the "
                     "arm, which tells where the body faces, not where it travels";
   sim::SimSettings s;
   s.seed = 21;
@@ -112,7 +112,7 @@ TEST_P(EstimatorSim, StraightWalkIsAccurate) {
   EXPECT_LT(eval::median(e), 10.0);
 }
 
-// Honest sigma (docs/global.md): every estimate carries a 1-sigma from the spread of the steps it
+// Honest sigma (docs/research/north.md): every estimate carries a 1-sigma from the spread of the steps it
 // combines, at least the floor; noisier sensors give a larger one; the heading's sigma contains it;
 // and the stated sigma covers a sensible share of the actual errors (a 1-sigma, not a bound).
 TEST(EstimatorWeakStrides, TheStridesOfAStopGiveNoDirectionOfTheirOwn) {
@@ -196,7 +196,7 @@ TEST(EstimatorSigma, LocalSigmaFollowsTheSpreadOfTheSteps) {
   RecordProperty("noisy_median_sigma_deg", std::to_string(noisy_sigma));
   // With noise the spread dominates and the sigma covers most errors. Clean, the simulated pocket
   // has a constant bias of ~5.5 deg that no spread can reveal (its steps agree): the sigma sits
-  // at the floor there and covers few errors, as docs/global.md says; not asserted.
+  // at the floor there and covers few errors, as docs/research/north.md says; not asserted.
   EXPECT_GT(noisy_cov, 0.6) << noisy_sigma;
   EXPECT_LT(noisy_cov, 0.98) << noisy_sigma;  // a 1-sigma, not a bound
   static_cast<void>(clean_cov);

@@ -46,7 +46,7 @@ TEST(EstimatorRealFixture, PalmWalkWithBiasedIosGyroscope) {
 }
 
 TEST(EstimatorRealFixture, PaperRulesFlipTheSignOnRealWalks) {
-  // The finding that motivated the HWA rules (docs/hwa.md): the paper's segment rule, as written,
+  // The finding that motivated the HWA rules (docs/research/human-walk-analysis.md): the paper's segment rule, as written,
   // picks the propulsion phase and reverses most steps.
   const Trace trace = io::read_trace(kSample);
   EstimatorSettings s;

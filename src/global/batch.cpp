@@ -106,7 +106,7 @@ std::vector<std::optional<GlobalHeading>> smoothed_headings_for(
   auto out = forward_run(trace, events, settings, attitude, &frames, &readings);
   const double decl = settings.have_declination ? settings.declination_deg : 0.0;
   // North at each frame: the robust source's fit centred on the event (the better of the two
-  // on the corpus: docs/global.md, "Smoothing"); every other source's readings through the
+  // on the corpus: docs/research/north.md, "Smoothing"); every other source's readings through the
   // Rauch-Tung-Striebel smoother.
   // Frames come in event-time order (the forward run handles events so).
   std::vector<std::optional<std::pair<double, double>>> norths(frames.size());

@@ -1,6 +1,6 @@
 // walkcompass — the global walking heading: the selected north source, composed with the
 // compass average (every step's raw-compass heading) and, for the robust source, the palm's
-// complementary north (see global_direction.hpp and docs/global.md).
+// complementary north (see global_direction.hpp and docs/research/north.md).
 #include "walkcompass/global/global_direction.hpp"
 
 #include <algorithm>

@@ -222,7 +222,7 @@ double fix_north_median(const eval::TraceResult& r) {
 // vertical dipoles of 2000 A m^2, 2.5 m to the side, 5 m apart: the raw compass is off by up to
 // ~40 deg beside them, median 4.7, p90 15), there and back. Headings from the estimator's events
 // and the batch helper, scored by the evaluation against exact truth. Issue 3's target: median
-// error of north fixes <= 3 deg (docs/global.md "Simulated corridor").
+// error of north fixes <= 3 deg (docs/research/north.md "Simulated corridor").
 TEST(GlobalDirection, SimulatedCorridorWithDipoles) {
   sim::SimSettings ss;
   ss.seed = 7;

@@ -1,4 +1,4 @@
-// walkcompass — robust window fit of north (see robust_north.hpp and docs/global.md).
+// walkcompass — robust window fit of north (see robust_north.hpp and docs/research/north.md).
 #include "walkcompass/global/robust_north.hpp"
 
 #include <algorithm>
@@ -58,7 +58,7 @@ void RobustNorth::reset() {
 bool RobustNorth::update(double t, const Vec3& level, double drift_hint) {
   if (count_ == 0 || !(s_.bucket > 0.0)) {
     // Buckets end on a fixed grid, so that which samples share one does not depend on where the
-    // recording starts (as the tracking filter's blocks: docs/global.md).
+    // recording starts (as the tracking filter's blocks: docs/research/north.md).
     bucket_end_ = s_.bucket > 0.0 ? (std::floor(t / s_.bucket) + 1.0) * s_.bucket : t;
   }
   sum_ += level;

@@ -1,4 +1,4 @@
-// walkcompass — RTS smoothing of north (see global/smoother.hpp and docs/global.md "Smoothing").
+// walkcompass — RTS smoothing of north (see global/smoother.hpp and docs/research/north.md "Smoothing").
 #include "walkcompass/global/smoother.hpp"
 
 #include <Eigen/Core>

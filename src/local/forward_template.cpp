@@ -25,7 +25,7 @@ namespace walkcompass {
 namespace {
 
 // Step-periodic forward-acceleration profiles, 20 bins over the step phase [0, 1) after the heel
-// strike, fitted by `walkcompass hwa` on motion-capture traces (docs/hwa.md; fit and check:
+// strike, fitted by `walkcompass hwa` on motion-capture traces (docs/research/human-walk-analysis.md; fit and check:
 // docs/research/constants-local.md), heel strikes anchored on the acceleration along gravity. The pocket has two: a phone in a front pocket and one in a back pocket feel
 // different profiles (`hwa --by-detail`). Zero mean, unit RMS.
 constexpr double kPalm[] = {-0.281, -0.657, -0.746, -0.887, -1.11, -1.33, -1.46, -1.24, -0.912, -0.414, 0.0145, 0.336, 0.569, 0.871, 1.16, 1.36, 1.47, 1.46, 1.18, 0.61};

@@ -44,7 +44,7 @@ namespace {
 
 // The matched filter of hwa_step_direction for N profiles in one pass over the window: the phase,
 // the sample weight and the interpolation position are shared (the pocket rule matches two
-// profiles per step; per-step work is a large share of the pipeline, docs/performance.md).
+// profiles per step; per-step work is a large share of the pipeline, docs/research/speed.md).
 template <std::size_t N>
 std::array<std::optional<StepDirection>, N> hwa_step_directions(
     const StepWindow& w, const std::array<const ForwardTemplate*, N>& profiles) {

@@ -113,7 +113,7 @@ PlacementDecision PlacementClassifier::decide(const PlacementFeatures& f,
   for (const auto& c : kCentroids) {
     // A phone swinging in a hanging hand hangs top edge down or level; one with its top edge
     // well up is at the ear, in a pocket or held up (the features above take |up_y|, which
-    // cannot tell; docs/accuracy.md, "Placement classifier").
+    // cannot tell; docs/research/local-direction.md, "Placement classifier").
     if (c.placement == Placement::swing && up.y() > s.swing_max_up_y) continue;
     double d2 = 0.0;
     for (int i = 0; i < 4; ++i) {

@@ -103,7 +103,7 @@ std::optional<StepDirection> StrideDirectionFilter::step_direction(const StepWin
 // Strides that carry something other than the gait neither vote nor enter the median.
 void StrideDirectionFilter::screen(std::optional<StepDirection>& dir, const PlacementRule& rule,
                                    Placement placement, std::uint32_t& flags) {
-  // Two steps that disagree: a change of speed into or out of a turn (docs/accuracy.md, "Steps
+  // Two steps that disagree: a change of speed into or out of a turn (docs/research/local-direction.md, "Steps
   // that disagree").
   if (dir && rule.max_step_disagreement_deg < 180.0 &&
       dir->step_agreement < std::cos(rule.max_step_disagreement_deg * kPi / 180.0)) {
@@ -184,7 +184,7 @@ Vec3 StrideDirectionFilter::signed_by_vote(Vec3 axis) const {
 }
 
 // 1-sigma of the local direction: the median angle of the filtered steps from the result,
-// scaled so that ~68% of the errors fall within it (docs/global.md, "Honest sigma"): the
+// scaled so that ~68% of the errors fall within it (docs/research/north.md, "Honest sigma"): the
 // filter's output errs mostly by what its steps disagree on.
 double StrideDirectionFilter::local_sigma(const Vec3& axis, const PlacementRule& rule) {
   spread_scratch.clear();
@@ -205,7 +205,7 @@ double StrideDirectionFilter::local_sigma(const Vec3& axis, const PlacementRule&
 // more off square gives estimates that far off, and keeps them), or within what an unseen error
 // of the vertical could turn them by (palm_axis_tilt_deg x their median tilt sensitivity: a
 // phone that bounces with the body).
-// The sign stays the estimate's (walking backward still reverses it). docs/accuracy.md,
+// The sign stays the estimate's (walking backward still reverses it). docs/research/local-direction.md,
 // "Palm screen-axis prior".
 Vec3 StrideDirectionFilter::apply_axis_prior(const Vec3& axis, const Vec3& gravity_dir) {
   const LocalDirectionSettings& ls = s_;
@@ -235,7 +235,7 @@ Vec3 StrideDirectionFilter::apply_axis_prior(const Vec3& axis, const Vec3& gravi
   int landscape = 0;
   for (const int v : state_.axis_pairs) landscape += v;
   // What the estimates cannot resolve: an error of the vertical turns them by up to
-  // palm_axis_tilt_deg x their sensitivity to it (docs/accuracy.md, "ms-ilc palm").
+  // palm_axis_tilt_deg x their sensitivity to it (docs/research/local-direction.md, "ms-ilc palm").
   // (A non-finite or negative palm_axis_tilt_deg counts as 0: the evidence test alone.)
   const double tilt_deg = std::isfinite(ls.palm_axis_tilt_deg) ? std::max(ls.palm_axis_tilt_deg, 0.0) : 0.0;
   const double blur_deg = tilt_deg * median_of(state_.tilt_sensitivities);
@@ -261,7 +261,7 @@ Vec3 StrideDirectionFilter::apply_axis_prior(const Vec3& axis, const Vec3& gravi
   }
   // Beyond the gate an estimate is not taken for the axis's, unless the blur spans the gate
   // too: then an estimate 40-60 deg off is what a square phone's estimates look like, and the
-  // walk's pair axis on the estimate's side takes it (docs/accuracy.md, "ms-ilc palm").
+  // walk's pair axis on the estimate's side takes it (docs/research/local-direction.md, "ms-ilc palm").
   if (!unresolved && best.dot < std::cos(ls.palm_axis_gate_deg * kPi / 180.0)) return axis;
   const double w = ls.palm_axis_prior;
   const Vec3 m = (1.0 - w) * axis + w * best.axis;
@@ -298,7 +298,7 @@ double StrideDirectionFilter::median_of(const RingBuffer<double>& values) {
 // the walker turns at w it also moves sideways, at w r against the walking speed v: its own
 // direction of travel is the filtered (stride-long, turn-blind) estimate turned toward the
 // turn by atan(w r / v). r / v = palm_turn_lead (s); w = the stride's yaw rate, centred on
-// the step (docs/accuracy.md, "Turn lead in the palm").
+// the step (docs/research/local-direction.md, "Turn lead in the palm").
 Vec3 StrideDirectionFilter::apply_turn_lead(const Vec3& axis, const Vec3& gravity_dir) const {
   const double k = s_.palm_turn_lead;
   if (k == 0.0) return axis;

@@ -1,5 +1,5 @@
 // walkcompass — small per-sample math helpers (internal). The streaming core calls these once per
-// sample per filter; libm's exp costs ~15 ns there (docs/performance.md).
+// sample per filter; libm's exp costs ~15 ns there (docs/research/speed.md).
 #pragma once
 
 #include <cmath>

@@ -115,7 +115,7 @@ TEST(InriaLocalDirection, EarStraightRows) {
 
 TEST(InriaLocalDirection, PlacementClassifierAgreesWithMeta) {
   WALKCOMPASS_REQUIRE_CORPUS("inria-attitude");
-  // Per step event, classifier vs meta.json, levels reached when written (docs/accuracy.md).
+  // Per step event, classifier vs meta.json, levels reached when written (docs/research/local-direction.md).
   const auto m = eval::confusion_matrix(run_dataset("inria-attitude", false).traces);
   const std::map<std::string, std::pair<Placement, double>> floor = {
       {"palm", {Placement::palm, 0.95}}, {"pocket", {Placement::pocket, 0.85}},
@@ -147,7 +147,7 @@ TEST(InriaLocalDirection, AutoPlacementKeepsTheTargets) {
   EXPECT_LE(stats(run, "swing").median, 25.0);
   EXPECT_LE(stats(run, "ear").median, 20.0);
   // Met with the classifier too since strides whose steps disagree give no estimate of their own
-  // (PlacementRule::max_step_disagreement_deg; docs/accuracy.md, "Steps that disagree").
+  // (PlacementRule::max_step_disagreement_deg; docs/research/local-direction.md, "Steps that disagree").
   EXPECT_LE(stats(run, "ear").flip_share, 0.05);
   EXPECT_LE(stats(run, "ear").median_straight, 12.0);
 }
@@ -155,14 +155,14 @@ TEST(InriaLocalDirection, AutoPlacementKeepsTheTargets) {
 TEST(InriaLocalDirection, PalmMedianAndStraightRows) {
   WALKCOMPASS_REQUIRE_CORPUS("inria-attitude");
   // Met since the evidence-gated screen-axis prior (11.8 and 7.2 then; 12.6 and 9.2 without
-  // it, docs/accuracy.md "Palm screen-axis prior"); 7.6 and 7.0 since the turn lead.
+  // it, docs/research/local-direction.md "Palm screen-axis prior"); 7.6 and 7.0 since the turn lead.
   const auto& run = run_dataset("inria-attitude", true);
   const auto& s = stats(run, "palm");
   EXPECT_LE(s.median, 12.0);
   EXPECT_LE(s.median_straight, 8.0);
   EXPECT_LE(s.flip_share, 0.05);
   // Lower than both baselines ("the phone points where the user walks" tied it at 11.8 before
-  // the turn lead, docs/accuracy.md "Turn lead in the palm").
+  // the turn lead, docs/research/local-direction.md "Turn lead in the palm").
   EXPECT_LT(s.median, stats(run, "palm", eval::kMethodDeviceY).median - 2.0);
   EXPECT_LT(s.median, stats(run, "palm", eval::kMethodPca).median);
 }
@@ -171,7 +171,7 @@ TEST(InriaLocalDirection, PalmMedianAndStraightRows) {
 // there is to score): the phones bounce with the body (vertical acceleration 2.8-4.5 m/s^2
 // standard deviation against 0.6-1.4 on Inria's texting walks), so the palm rule is 1.9-5.4 times
 // as sensitive to an error of the vertical as the direction itself (Inria 0.3-1.1) and its
-// estimates sit ~20 deg off the phone's y axis. docs/accuracy.md "ms-ilc palm": the screen-axis
+// estimates sit ~20 deg off the phone's y axis. docs/research/local-direction.md "ms-ilc palm": the screen-axis
 // prior now sees that such an offset is no evidence of a phone held off square (25.0 -> 14.6 deg
 // median), and since session 10 that where it cannot be resolved the gate and the choice of the
 // landscape pair cannot be either (14.2 / 31.3 / 60.5 -> 11.3 / 22.2 / 41.3).

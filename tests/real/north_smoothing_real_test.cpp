@@ -1,4 +1,4 @@
-// Real-data check of the offline north (`run --smooth`, docs/global.md "Smoothing") on
+// Real-data check of the offline north (`run --smooth`, docs/research/north.md "Smoothing") on
 // inria-attitude: north alone (the true local direction with the event's north) against motion
 // capture, causal vs offline for the default source (robust: its window fit centred on each
 // event instead of ending there), and the north sources against each other. Label "real".
@@ -79,10 +79,10 @@ TEST(InriaNorthSmoothing, SmoothedNorthBeatsTheCausalOneAndReachesTheNoDistTarge
 
 // The north sources against the plain complementary baseline, causal, north alone (the true
 // local direction with the event's north), per placement and disturbance, placement given.
-// - The drift-tracking loop (docs/global.md "Drift tracking"): better where the gyroscope's
+// - The drift-tracking loop (docs/research/north.md "Drift tracking"): better where the gyroscope's
 //   drift dominates (no disturbance, every placement); the no-disturbance target (median <= 3
 //   deg) in the palm and the pocket.
-// - The robust window fit, the default (docs/global.md "Robust window"): better than the
+// - The robust window fit, the default (docs/research/north.md "Robust window"): better than the
 //   complementary on every row but the disturbed palm (measured 6.4 against 5.3 deg), better
 //   than the tracking loop on the disturbed pocket, ear and swing (75th percentile) and on the
 //   sum of the 8 medians; the no-disturbance target in the palm and the pocket.
@@ -142,7 +142,7 @@ TEST(InriaNorthSources, TrackingAndRobustAgainstTheComplementaryAndTheTargets) {
   }
   EXPECT_LT(sum_robust, sum_tracking);
   // The palm's whole heading with its own local direction: 13.3 / 17.3 deg (nodist / dist)
-  // before the turn lead, 7.4 / 14.1 when written (docs/accuracy.md, "Turn lead in the palm").
+  // before the turn lead, 7.4 / 14.1 when written (docs/research/local-direction.md, "Turn lead in the palm").
   EXPECT_LE(whole_heading(by[NorthSource::robust], Placement::palm, false).median, 9.0);
   EXPECT_LE(whole_heading(by[NorthSource::robust], Placement::palm, true).median, 15.5);
   for (NorthSource src : {NorthSource::tracking, NorthSource::robust}) {
@@ -151,7 +151,7 @@ TEST(InriaNorthSources, TrackingAndRobustAgainstTheComplementaryAndTheTargets) {
   }
   // Issue 3's disturbance target in the pocket (median <= 5, p75 <= 10 deg), met since the
   // readings of an unsteady field count less (RobustNorthSettings::spread_scale_ut; 5.2 / 10.6
-  // without, 4.9 / 9.7 with: docs/global.md "Session 10"). Narrowly: a change that loses it
+  // without, 4.9 / 9.7 with: docs/research/north.md "The readings of an unsteady field count less"). Narrowly: a change that loses it
   // must say so.
   const auto pocket_dist = north_only(by[NorthSource::robust], Placement::pocket, true);
   EXPECT_LE(pocket_dist.median, 5.0);

@@ -1,6 +1,6 @@
 // walkcompass — the azimuth readings the complementary and tracking north sources step on: one
 // per magnetometer sample, or one per block of samples (the azimuth of their mean levelled
-// field: one atan2 per block instead of per sample, docs/performance.md).
+// field: one atan2 per block instead of per sample, docs/research/speed.md).
 #pragma once
 
 #include <optional>

@@ -8,7 +8,7 @@
 // how they estimate it from magnetometer readings rotated into the frame (north_source.hpp: one
 // class per source behind one interface). Azimuths are atan2(x, y) in the levelled frame
 // (clockwise from +y seen from above). The heading of a horizontal walking vector w is
-// azimuth(w) - alpha + declination. docs/global.md has the details.
+// azimuth(w) - alpha + declination. docs/research/north.md has the details.
 #pragma once
 
 #include <cstddef>

@@ -9,7 +9,7 @@
 namespace walkcompass {
 
 struct GlobalDirectionSettings {
-  /// The north source (the one default: robust, the most accurate on the corpus; docs/global.md)
+  /// The north source (the one default: robust, the most accurate on the corpus; docs/research/north.md)
   NorthSource source = NorthSource::robust;
 
   // The site (global/batch.hpp settings_for_site: from the WMM at the recording's place and date).
@@ -44,7 +44,7 @@ struct GlobalDirectionSettings {
   /// With the robust source, causal only: a step in the palm (heading()'s placement) takes the
   /// complementary's north (complementary_tau, one step per north_block) instead of the fit's:
   /// held level and steady, the plain mean was the better there, where the fit's slope carries
-  /// a disturbance on to the window's end (fitted; docs/global.md "North in the palm").
+  /// a disturbance on to the window's end (fitted; docs/research/north.md "North in the palm").
   /// Offline (--smooth) the centred fit has no such end and is kept.
   bool palm_complementary = true;
 
@@ -84,7 +84,7 @@ struct GlobalDirectionSettings {
   /// µT, beyond the paper: where the low-passed field matches the reference (magnitude within
   /// this, dip within imt_clean_dip_deg) there is no interference to triangulate (every
   /// candidate fits: the pick is arbitrary), so the compass azimuth is the fix, confidence 1.
-  /// 0 = the paper's IMT alone (docs/global.md "IMT's clean-field rule").
+  /// 0 = the paper's IMT alone (docs/research/north.md "IMT's clean-field rule").
   double imt_clean_field_ut = 2.0;
   double imt_clean_dip_deg = 2.0;    ///< deg, the same rule's dip tolerance
 };

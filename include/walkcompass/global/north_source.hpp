@@ -17,7 +17,7 @@
 namespace walkcompass {
 
 /// Which estimate of north the heading uses (`--north`). docs/research/constants-north.md has
-/// each source's constants; docs/global.md compares them.
+/// each source's constants; docs/research/north.md compares them.
 enum class NorthSource : std::uint8_t {
   compass,        ///< the raw tilt-compensated magnetometer, 1 s average (baseline)
   complementary,  ///< gyro + compass complementary filter, time constant `tau` (baseline)
@@ -25,11 +25,11 @@ enum class NorthSource : std::uint8_t {
   imt,            ///< Iterative Magnetic Triangulation fixes (paper, Algorithm 1) + gyro between
   /// Second-order complementary filter: also tracks the drift of the gyroscope's heading (its
   /// bias about gravity), which a first-order one turns into a lag of bias x tau (beyond the
-  /// paper; docs/global.md, "Drift tracking")
+  /// paper; docs/research/north.md, "Drift tracking")
   tracking,
   /// Robust (Tukey biweight) fit of north's azimuth and drift over the last minute of compass
   /// readings, its scale from their own scatter: the readings where most agree, disturbed ones
-  /// left out (beyond the paper; robust_north.hpp, docs/global.md "Robust window")
+  /// left out (beyond the paper; robust_north.hpp, docs/research/north.md "Robust window")
   robust,
 };
 

@@ -1,6 +1,6 @@
 // walkcompass — north as the mode of the last minute of compass readings: a robust (Tukey
 // biweight) fit of north's azimuth and drift in the levelled frame over a sliding window
-// (beyond the paper; docs/global.md, "Robust window").
+// (beyond the paper; docs/research/north.md, "Robust window").
 //
 // Why: in the levelled frame north is a constant, or a slow ramp at the gyroscope's residual yaw
 // bias. Indoors the compass is bent, by tens of degrees, wherever the walker passes steel (on the
@@ -35,7 +35,7 @@ namespace walkcompass {
 struct RobustNorthSettings {
   double bucket = 1.0;            ///< s, levelled field averaged into one reading (fixed grid)
   double window = 60.0;           ///< s, readings the fit uses (fitted)
-  // The search and the refits cost ~5% of the pipeline's instructions (docs/performance.md):
+  // The search and the refits cost ~5% of the pipeline's instructions (docs/research/speed.md):
   // the next four were set for cost among settings that score alike.
   double search_interval = 20.0;  ///< s between global searches for the mode (0: every reading)
   double search_step_deg = 3.0;   ///< deg, azimuth grid (histogram bin) of the search

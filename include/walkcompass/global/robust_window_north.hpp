@@ -1,4 +1,4 @@
-// walkcompass — the robust north source (beyond the paper; docs/global.md, "Robust window"):
+// walkcompass — the robust north source (beyond the paper; docs/research/north.md, "Robust window"):
 // the window fit of robust_north.hpp, with the tracking loop (tracking_north.hpp) beside it,
 // which offers the fit its drift as a candidate and is north until the fit's first reading.
 #pragma once

@@ -1,4 +1,4 @@
-// walkcompass — offline forward-backward smoothing of north (beyond the paper; docs/global.md "Smoothing"): a
+// walkcompass — offline forward-backward smoothing of north (beyond the paper; docs/research/north.md "Smoothing"): a
 // Rauch-Tung-Striebel smoother on the same model as the fusion's Kalman filter (north azimuth
 // alpha in the levelled frame and its drift rate b, alpha' = b), run over every north reading a
 // source accepted (GlobalDirection::record_measurements). Each heading then uses the readings
@@ -45,7 +45,7 @@ class SmoothedNorth {
 /// the robust window fit (robust_north.hpp) over the readings within half a window either side
 /// of t (centred on t, where the causal fit ends at t), from one reading per `bucket` seconds of
 /// `readings` (non-decreasing time). `times` non-decreasing; each result is north's azimuth (rad,
-/// levelled frame) and its 1-sigma (rad), empty before the first reading. docs/global.md,
+/// levelled frame) and its 1-sigma (rad), empty before the first reading. docs/research/north.md,
 /// "Smoothing".
 [[nodiscard]] std::vector<std::optional<std::pair<double, double>>> centred_robust_north(
     const std::vector<NorthMeasurement>& readings, const std::vector<double>& times,

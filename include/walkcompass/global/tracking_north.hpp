@@ -1,4 +1,4 @@
-// walkcompass — the tracking north source (beyond the paper; docs/global.md, "Drift tracking"):
+// walkcompass — the tracking north source (beyond the paper; docs/research/north.md, "Drift tracking"):
 // north in the levelled frame drifts at the gyroscope's residual bias about gravity
 // (unobservable to the attitude filter's accelerometer correction; iOS gyroscopes are not
 // bias-corrected). A first-order complementary filter lags such a ramp by bias x tau; this one,

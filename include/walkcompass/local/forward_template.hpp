@@ -1,5 +1,5 @@
 // walkcompass — the forward-acceleration profile of one step, measured by the human-walk
-// analysis (`walkcompass hwa`, docs/hwa.md) and used as a matched filter by the local direction
+// analysis (`walkcompass hwa`, docs/research/human-walk-analysis.md) and used as a matched filter by the local direction
 // estimator.
 #pragma once
 

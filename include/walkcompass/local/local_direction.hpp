@@ -6,7 +6,7 @@
 //    axis needed to read a "sign" is the principal axis of the stride's horizontal acceleration,
 //    oriented like the previous estimate.
 //  - LdeMethod::hwa: correlate the stride's horizontal acceleration with the forward profile
-//    measured by the human-walk analysis (a matched filter; docs/hwa.md). Over one full stride a
+//    measured by the human-walk analysis (a matched filter; docs/research/human-walk-analysis.md). Over one full stride a
 //    step-periodic profile is orthogonal to the limb's stride-periodic swing and to the lateral
 //    sway that alternates between the legs, which is how the two legs are combined.
 #pragma once
@@ -48,14 +48,14 @@ struct PlacementRule {
   /// false: only steps of the same leg, whose limb phase matches (pocket, swing, ear).
   bool both_legs = false;
   /// Weight each step of the trimmed mean by its rule's strength (the size of the forward
-  /// component found): a weak stride's direction is mostly noise (docs/accuracy.md,
+  /// component found): a weak stride's direction is mostly noise (docs/research/local-direction.md,
   /// "Strength-weighted mean").
   bool weight_by_strength = false;
   /// deg: a stride whose two steps, matched on their own against the step-periodic profile
   /// (template_match), point further apart than this gives no estimate of its own
   /// (kStepStepsDisagree). On the body's midline (ear) the two steps of a stride move the phone
   /// alike, so what differs between them is not gait but a change of speed or a jerk; not for a
-  /// phone on one limb (pocket, swing). >= 180: no test (docs/accuracy.md, "Steps that
+  /// phone on one limb (pocket, swing). >= 180: no test (docs/research/local-direction.md, "Steps that
   /// disagree").
   double max_step_disagreement_deg = 180.0;
   /// 1, the 1-sigma's factor on the spread of the filtered steps for this placement;
@@ -92,19 +92,19 @@ struct LocalDirectionSettings {
   int warmup_steps = 2;              ///< steps before the first estimate is output
   double trim_deg = 30.0;  ///< deg, steps further than this from the median are left out of the mean
   /// steps (either leg) whose majority sets the sign (odd): 5 follows walking backward within 3
-  /// steps (docs/accuracy.md, "Sign vote").
+  /// steps (docs/research/local-direction.md, "Sign vote").
   int sign_steps = 5;
   /// rad/s: a stride turning faster than this about the vertical gives no estimate of its own
   /// (its output is the median of the previous ones); 45 deg/s, the corpus' validity rule.
   double max_turn_rate = 0.785;
   /// Re-level each stride window by its mean acceleration: over a stride the body returns to the
-  /// same state, so a horizontal mean is the attitude filter's tilt error (docs/accuracy.md,
+  /// same state, so a horizontal mean is the attitude filter's tilt error (docs/research/local-direction.md,
   /// "Stride re-levelling").
   bool relevel_stride = true;
   /// 0..1, pull of a palm estimate toward the walk's levelled screen axis (+-y portrait, +-x
   /// landscape): a phone held in the palm is looked at, and then mostly held square to the walk.
   /// 1 = take the axis, 0 = no prior. Applies only where the walk's own estimates say the phone
-  /// is held square (palm_axis_hold_deg); the sign stays the estimate's (docs/accuracy.md, "Palm
+  /// is held square (palm_axis_hold_deg); the sign stays the estimate's (docs/research/local-direction.md, "Palm
   /// screen-axis prior").
   double palm_axis_prior = 1.0;
   /// deg, beyond this from the walk's screen axis: no pull (unless palm_axis_tilt_deg x the
@@ -113,7 +113,7 @@ struct LocalDirectionSettings {
   /// s: in the palm the output is the phone's own direction of travel, which in a turn leads the
   /// filtered estimate toward the turn by atan(palm_turn_lead x yaw rate): the phone is held r
   /// ahead of the body's vertical axis, palm_turn_lead = r / walking speed. 0 = the estimate as
-  /// filtered (docs/accuracy.md, "Turn lead in the palm").
+  /// filtered (docs/research/local-direction.md, "Turn lead in the palm").
   double palm_turn_lead = 0.5;
   /// deg: the pull applies only while the median signed angle of the last palm_axis_hold_steps
   /// palm estimates (before the pull) from the walk's screen axis is within this, so a phone held
@@ -127,16 +127,16 @@ struct LocalDirectionSettings {
   /// palm_axis_hold_steps). The walk's offset from the axis then says "held off square" only
   /// beyond max(palm_axis_hold_deg, this x sensitivity); where this x sensitivity reaches
   /// palm_axis_gate_deg the pull applies at once, with no gate, to the portrait axis.
-  /// 0 = the evidence test alone (docs/accuracy.md, "ms-ilc palm").
+  /// 0 = the evidence test alone (docs/research/local-direction.md, "ms-ilc palm").
   double palm_axis_tilt_deg = 15.0;
   /// 1, 1-sigma of an estimate = sigma_per_spread x the median angle (deg) of the filtered steps
-  /// from it, at least sigma_floor_deg (StepEvent::local_sigma_deg; docs/global.md, "Honest
+  /// from it, at least sigma_floor_deg (StepEvent::local_sigma_deg; docs/research/north.md, "Honest
   /// sigma").
   double sigma_per_spread = 1.56;
   double sigma_floor_deg = 5.0;  ///< deg
   /// 1: a stride whose forward signal (StepDirection::strength) is below this fraction of the
   /// median of the walk's last strength_steps (same placement) gives no direction of its own
-  /// (kStepWeak): a walker slowing to a stop and starting again. 0 = off (docs/accuracy.md,
+  /// (kStepWeak): a walker slowing to a stop and starting again. 0 = off (docs/research/local-direction.md,
   /// "ms-ilc palm").
   double min_relative_strength = 0.25;
   /// steps (1..256) whose strengths form that median.
@@ -156,7 +156,7 @@ struct StepDirection {
   /// frame's vertical (vertical-covariance rule: |the vertical's lagged autocovariance| / |d|;
   /// 0 where the rule does not measure it). A tilt error lets the vertical bounce into the
   /// horizontal plane; where the bounce dwarfs the forward signal the direction cannot be
-  /// resolved finer than this times the vertical's error (docs/accuracy.md, "ms-ilc palm").
+  /// resolved finer than this times the vertical's error (docs/research/local-direction.md, "ms-ilc palm").
   double tilt_sensitivity = 0.0;
 };
 
@@ -166,7 +166,7 @@ struct StepDirection {
 
 /// Vertical-covariance rule: d = sum over the stride of a_h(t) * a_up(t + lag * period). The
 /// horizontal acceleration that goes with the vertical bounce points along the walking direction,
-/// and its sign at the right lag is that of forward (HWA: docs/hwa.md, "Sign rule").
+/// and its sign at the right lag is that of forward (HWA: docs/research/human-walk-analysis.md, "What the data show").
 [[nodiscard]] std::optional<StepDirection> covariance_step_direction(const StepWindow& w,
                                                                      double lag);
 

@@ -4,7 +4,7 @@
 // Features are exponentially weighted over `PlacementSettings::window` seconds: the phone's
 // orientation to gravity, the gyroscope energy, the acceleration energy and the heel-strike peak
 // height. The rules and their thresholds were fitted on motion-capture traces
-// (docs/research/constants-local.md; docs/accuracy.md, "Placement classifier").
+// (docs/research/constants-local.md; docs/research/local-direction.md, "Placement classifier").
 #pragma once
 
 #include "walkcompass/types.hpp"
@@ -16,7 +16,7 @@ struct PlacementSettings {
   double window = 4.0;              ///< s, length of the window the features are computed over
   /// s: samples are averaged over blocks this long before they enter the `window` averages (one
   /// exponential step per block instead of per sample: the classifier's per-sample cost fell by
-  /// three quarters, docs/performance.md). Far below `window`, it changes the averages by less
+  /// three quarters, docs/research/speed.md). Far below `window`, it changes the averages by less
   /// than block / window; 0 = one step per sample.
   double block = 0.1;
   double min_confidence = 0.5;      ///< 0..1, below this the placement is `unknown`

@@ -35,7 +35,7 @@ struct StepWindow {
   std::span<const LevelledSample> samples;  ///< [t - 1.5 period, t + 1.5 period) (or less)
   /// Applied to every sample's acceleration by accel() when set: the estimator hands the stride
   /// re-levelling to the direction rules instead of rotating a copy of the window (the copy was
-  /// a tenth of the pipeline's instructions; docs/performance.md). Null: `samples` are final.
+  /// a tenth of the pipeline's instructions; docs/research/speed.md). Null: `samples` are final.
   const AccelLevelling* levelling = nullptr;
 
   /// Sample i's acceleration as the direction rules use it (m/s^2, levelled frame, gravity
