@@ -47,6 +47,11 @@ class Estimator {
   /// Time (s) of the first sample after the latest such gap, and the gap's length (s); 0 before
   /// any.
   [[nodiscard]] double last_gap_t() const noexcept;
+  /// Accelerometer samples clipped at the sensor's range or beyond a body's acceleration (the
+  /// latter, implausible_samples(), replaced by the last plausible sample); the steps around
+  /// them carry kStepSaturated (HealthSettings).
+  [[nodiscard]] std::size_t saturated_samples() const noexcept;
+  [[nodiscard]] std::size_t implausible_samples() const noexcept;
   [[nodiscard]] double last_gap_length() const noexcept;
   /// Accelerometer samples that left the fixed history early (rate above 500 Hz).
   [[nodiscard]] std::size_t dropped_samples() const noexcept;

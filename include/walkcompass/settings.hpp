@@ -7,6 +7,7 @@
 #include "walkcompass/global/global_direction.hpp"
 #include "walkcompass/local/local_direction.hpp"
 #include "walkcompass/local/placement_classifier.hpp"
+#include "walkcompass/sensor_health.hpp"
 
 namespace walkcompass {
 
@@ -20,6 +21,7 @@ struct EstimatorSettings {
   GlobalDirectionSettings global;
   double history = 5.0;      ///< s, samples kept for the step windows (bounds the memory)
   double gap_reset = 1.0;    ///< s, a gap longer than this in any sensor resets the state
+  HealthSettings health;     ///< sensor health and the low-confidence flag (sensor_health.hpp)
 };
 
 }  // namespace walkcompass

@@ -24,6 +24,13 @@ enum StepFlags : std::uint32_t {
   /// the stride's forward signal is weak against the walk's (LocalDirectionSettings::
   /// min_relative_strength): not used in the median, no sign vote
   kStepWeak = 1u << 7,
+  // 1u << 8: the palm's (held off the phone's own axis)
+  /// the accelerometer clipped at its range, or read beyond a body's acceleration (those samples
+  /// replaced by the last plausible one), within the stride (docs/bad-input.md, "Sensor health")
+  kStepSaturated = 1u << 9,
+  /// heading sigma (or local sigma without a heading) above
+  /// HealthSettings::low_confidence_sigma_deg: a direction a user should not trust
+  kStepLowConfidence = 1u << 10,
 };
 
 /// One detected heel strike and the walking direction estimated for it.

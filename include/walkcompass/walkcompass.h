@@ -51,7 +51,7 @@ extern "C" {
 #endif
 
 /** Version of this interface (bumped when a struct layout or a signature changes). */
-#define WC_API_VERSION 5
+#define WC_API_VERSION 6
 
 /** Result of every call that can fail. WC_OK is 0; every error is negative. */
 typedef enum wc_status {
@@ -104,7 +104,14 @@ enum {
   WC_FLAG_TURNING = 1u << 4,         /**< turning too fast: the median of earlier steps */
   WC_FLAG_INCOMPLETE = 1u << 5,      /**< the stride around the strike is incomplete */
   WC_FLAG_STEPS_DISAGREE = 1u << 6,  /**< the stride's two steps point apart: not used */
-  WC_FLAG_WEAK = 1u << 7             /**< the stride's forward signal is weak: not used */
+  WC_FLAG_WEAK = 1u << 7,            /**< the stride's forward signal is weak: not used */
+  /** the accelerometer clipped at its range or read beyond a body's acceleration within the
+   * stride (those samples replaced by the last plausible one; wc_saturated_samples). Since
+   * WC_API_VERSION 6. */
+  WC_FLAG_SATURATED = 1u << 9,
+  /** the direction's sigma (heading_sigma_deg, or local_sigma_deg without a heading) is above
+   * 45 deg: do not trust it. Since WC_API_VERSION 6. */
+  WC_FLAG_LOW_CONFIDENCE = 1u << 10
 };
 
 /** The main tunable constants. Always start from wc_settings_default(). */
@@ -218,6 +225,11 @@ WC_API uint64_t wc_dropped_events(const wc_estimator* h);
  * gyroscope delivered late in batches): the estimate around them lags, so push every sensor as
  * it arrives, in time order. 0 for NULL; cleared by wc_reset. */
 WC_API uint64_t wc_late_samples(const wc_estimator* h);
+
+/** Accelerometer samples clipped at the sensor's range or beyond a body's acceleration (8 g)
+ * so far; the steps around them carry WC_FLAG_SATURATED. 0 for NULL; cleared by wc_reset. Since
+ * WC_API_VERSION 6. */
+WC_API uint64_t wc_saturated_samples(const wc_estimator* h);
 
 /** A static English description of a status code (never NULL). */
 WC_API const char* wc_status_message(wc_status status);

@@ -235,6 +235,10 @@ uint64_t wc_dropped_events(const wc_estimator* h) {
 
 uint64_t wc_late_samples(const wc_estimator* h) { return h ? h->late : 0; }
 
+uint64_t wc_saturated_samples(const wc_estimator* h) {
+  return h ? static_cast<uint64_t>(h->est.saturated_samples()) : 0;
+}
+
 const char* wc_status_message(wc_status status) {
   switch (status) {
     case WC_OK: return "ok";

@@ -4,6 +4,7 @@
 
 #include <gtest/gtest.h>
 
+#include <cstdint>
 #include <string>
 
 #include "walkcompass/io/trace_io.hpp"
@@ -24,6 +25,7 @@ wc_status push(wc_estimator* h, const SensorSample& s, double dt) {
 
 TEST(CapiCounters, NullHandlesCountNothing) {
   EXPECT_EQ(wc_dropped_events(nullptr), 0u);
+  EXPECT_EQ(wc_saturated_samples(nullptr), 0u);
   EXPECT_EQ(wc_late_samples(nullptr), 0u);
 }
 
@@ -81,6 +83,51 @@ TEST(CapiCounters, LateSamplesAreCounted) {
   ASSERT_EQ(wc_reset(h), WC_OK);
   EXPECT_EQ(wc_late_samples(h), 0u);
   wc_destroy(h);
+}
+
+// One accelerometer sample of 1e5 m/s^2 in the committed sample walk (a phone that clips at
+// 2 g: some of its steps are flagged already): counted, the steps around it flagged
+// WC_FLAG_SATURATED, and the walk's steps all still found.
+struct SpikeRun {
+  std::size_t steps = 0, flagged = 0;
+  std::uint64_t saturated = 0;
+};
+
+SpikeRun run_with_spike(const Trace& trace, double t_spike) {
+  wc_estimator* h = nullptr;
+  SpikeRun r;
+  if (wc_create(nullptr, &h) != WC_OK) return r;
+  wc_step_event e;
+  const auto drain = [&] {
+    while (wc_poll(h, &e) == 1) {
+      ++r.steps;
+      if (e.flags & WC_FLAG_SATURATED) ++r.flagged;
+    }
+  };
+  for_each_merged(trace, [&](SensorSample s) {
+    if (s.kind == SensorKind::accelerometer && s.t == t_spike) s.v.z() = 1e5;
+    EXPECT_EQ(push(h, s, 0.0), WC_OK);
+    drain();
+  });
+  wc_finish(h);
+  drain();
+  r.saturated = wc_saturated_samples(h);
+  EXPECT_EQ(wc_reset(h), WC_OK);
+  EXPECT_EQ(wc_saturated_samples(h), 0u);
+  wc_destroy(h);
+  return r;
+}
+
+TEST(CapiCounters, ASpikeIsCountedAndFlaggedAndDoesNotSilenceTheSteps) {
+  const Trace trace = io::read_trace(std::string(WALKCOMPASS_SOURCE_DIR) + "/data/sample");
+  const SpikeRun clean = run_with_spike(trace, -1.0);
+  const SpikeRun spiked =
+      run_with_spike(trace, trace.accelerometer[trace.accelerometer.size() / 2].t);
+  EXPECT_EQ(spiked.saturated, clean.saturated + 1);
+  EXPECT_GE(spiked.flagged, clean.flagged + 1);
+  EXPECT_LE(spiked.flagged, clean.flagged + 4);  // the strides whose window holds the spike
+  EXPECT_NEAR(static_cast<double>(spiked.steps), static_cast<double>(clean.steps), 1.0);
+  EXPECT_GT(clean.steps, 50u);
 }
 
 }  // namespace

@@ -14,6 +14,7 @@
 #include "walkcompass/local/placement_classifier.hpp"
 #include "walkcompass/local/stride_direction_filter.hpp"
 #include "walkcompass/ring_buffer.hpp"
+#include "walkcompass/sensor_health.hpp"
 
 namespace walkcompass {
 namespace {
@@ -92,6 +93,7 @@ struct Estimator::Impl {
         attitude(s.attitude),
         detector(s.steps),
         classifier(s.placement),
+        accel_health(s.health),
         filter(s.local),
         global(s.global),
         buffer(history_capacity(s.history)),
@@ -105,6 +107,8 @@ struct Estimator::Impl {
   AttitudeFilter attitude;
   StepDetector detector;
   PlacementClassifier classifier;
+  AccelerometerHealth accel_health;  // saturation and implausible readings (sensor_health.hpp)
+  Vec3 last_plausible_accel = Vec3(0.0, 0.0, kGravity);  // m/s^2, what replaces an implausible one
   LegAssigner legs;
   StrideDirectionFilter filter;
   GlobalDirection global;
@@ -125,6 +129,7 @@ struct Estimator::Impl {
   struct WalkState {
     std::uint64_t strikes = 0;       // heel strikes since the last reset
     double last_dropped_t = -1e300;  // s, newest history sample dropped early
+    double last_saturated_t = -1e300;  // s, newest clipped or implausible accelerometer sample
   };
   WalkState walk_state;
 
@@ -203,9 +208,20 @@ struct Estimator::Impl {
         }
         break;
       case SensorKind::accelerometer:
-        on_accelerometer(s.t, s.v);
+        on_accelerometer(s.t, checked_accelerometer(s.t, s.v));
         break;
     }
+  }
+
+  // A sample beyond a body's acceleration (a spike, a saturated burst at a wide range) is
+  // replaced by the last plausible one, so that it reaches neither the attitude nor the step
+  // detector; a clipped one is kept. Both flag the step around them (kStepSaturated).
+  Vec3 checked_accelerometer(double t, const Vec3& a) {
+    const AccelVerdict v = accel_health.update(a);
+    if (v != AccelVerdict::ok) walk_state.last_saturated_t = t;
+    if (v == AccelVerdict::implausible) return last_plausible_accel;
+    last_plausible_accel = a;
+    return a;
   }
 
   void on_accelerometer(double t, const Vec3& a) {
@@ -284,6 +300,7 @@ struct Estimator::Impl {
       window = window_scratch;
     }
     if (walk_state.last_dropped_t >= lo) e.flags |= kStepIncomplete;  // samples lost to a too-fast stream
+    if (walk_state.last_saturated_t >= lo) e.flags |= kStepSaturated;
     std::optional<Quat> stride_rotation;  // the re-levelling of the window's accelerations
     const AccelLevelling* levelling = nullptr;  // or null: relevel() rotated them into a copy
     if (settings.local.relevel_stride && period > 0.0)
@@ -303,6 +320,9 @@ struct Estimator::Impl {
     e.local = est.local;
     e.local_sigma_deg = est.sigma_deg;
     if (e.local && have_mag) attach_heading(e, q_at_t);
+    if (const auto sigma = e.heading_sigma_deg ? e.heading_sigma_deg : e.local_sigma_deg;
+        sigma && *sigma > settings.health.low_confidence_sigma_deg)
+      e.flags |= kStepLowConfidence;
     if (observer) observer(w, e);
     if (out.push_back(e)) ++dropped_events;
   }
@@ -418,6 +438,12 @@ std::size_t Estimator::dropped_samples() const noexcept { return impl_->dropped_
 std::size_t Estimator::dropped_events() const noexcept { return impl_->dropped_events; }
 std::size_t Estimator::rejected_samples() const noexcept { return impl_->rejected; }
 std::size_t Estimator::gap_resets() const noexcept { return impl_->gap_resets; }
+std::size_t Estimator::saturated_samples() const noexcept {
+  return impl_->accel_health.saturated() + impl_->accel_health.implausible();
+}
+std::size_t Estimator::implausible_samples() const noexcept {
+  return impl_->accel_health.implausible();
+}
 double Estimator::last_gap_t() const noexcept { return impl_->last_gap_t; }
 double Estimator::last_gap_length() const noexcept { return impl_->last_gap_length; }
 const EstimatorSettings& Estimator::settings() const noexcept { return impl_->settings; }

@@ -66,6 +66,7 @@ const Entry kEntries[] = {
     WC_SETTING(steps.min_prominence, closed(0.0, 100.0, "m/s^2")),
     WC_SETTING(steps.relative_threshold, closed(0.0, 1.0)),
     WC_SETTING(steps.peak_memory, positive(kMaxTime, "s")),
+    WC_SETTING(steps.reference_decay, positive(kMaxTime, "s")),
 
     WC_RULE(palm),
     WC_RULE(pocket),
@@ -155,6 +156,10 @@ const Entry kEntries[] = {
 
     WC_SETTING(history, positive(60.0, "s")),
     WC_SETTING(gap_reset, positive(kMaxTime, "s")),
+    WC_SETTING(health.max_body_accel, positive(1e6, "m/s^2")),
+    WC_SETTING(health.saturation_run, closed(2.0, kMaxCount, "samples")),
+    WC_SETTING(health.saturation_margin, closed(0.0, 0.5)),
+    WC_SETTING(health.low_confidence_sigma_deg, closed(0.0, 180.0, "deg")),
 };
 
 #undef WC_RULE

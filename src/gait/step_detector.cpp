@@ -26,7 +26,16 @@ double StepDetector::group_delay() {
   return delay_continuous_ - last_dt_;
 }
 
+double StepDetector::reference_at(double t, double last) const {
+  const double idle = t - last - s_.max_interval;
+  if (!(idle > 0.0) || running_height_ <= floor_) return running_height_;
+  // Down to twice the recent strikes' median height, not below: a pause keeps the walk's
+  // reference, only a height no recent step had is forgotten.
+  return std::max(floor_, running_height_ * std::exp(-idle / s_.reference_decay));
+}
+
 void StepDetector::accept(const HeelStrike& h) {
+  running_height_ = reference_at(h.t, last_strike_t_);  // a pause's decay is kept
   const double interval = h.t - last_strike_t_;
   if (interval > 0.0 && interval < s_.max_interval) {
     // Keep the last five intervals; the period is their median.
@@ -46,6 +55,16 @@ void StepDetector::accept(const HeelStrike& h) {
     period_ = sorted[static_cast<std::size_t>(n_intervals_ / 2)];
   }
   last_strike_t_ = h.t;
+  // The last five heights; twice their median is the floor of the decay (no decay before three).
+  for (int i = 4; i > 0; --i) heights_[i] = heights_[i - 1];
+  heights_[0] = h.prominence;
+  n_heights_ = std::min(n_heights_ + 1, 5);
+  if (n_heights_ >= 3) {
+    std::array<double, 5> sorted{};
+    std::copy(heights_, heights_ + n_heights_, sorted.begin());
+    std::sort(sorted.begin(), sorted.begin() + n_heights_);
+    floor_ = 2.0 * sorted[static_cast<std::size_t>(n_heights_ / 2)];
+  }
   // Running peak height with a time constant of peak_memory seconds.
   const double a = (running_height_ == 0.0) ? 1.0 : 1.0 - std::exp(-std::max(interval, 0.0) / s_.peak_memory);
   running_height_ += std::clamp(a, 0.0, 1.0) * (h.prominence - running_height_);
@@ -79,7 +98,9 @@ std::optional<HeelStrike> StepDetector::update(double t, double value) {
     pending_.reset();
   }
 
-  const double threshold = std::max(s_.min_prominence, s_.relative_threshold * running_height_);
+  // The last strike, accepted or pending: steps are still coming while one is pending.
+  const double last = pending_ ? std::max(last_strike_t_, pending_->t) : last_strike_t_;
+  const double threshold = std::max(s_.min_prominence, s_.relative_threshold * reference_at(t, last));
   if (rising_) {
     if (y > max_y_) {
       max_y_ = y;

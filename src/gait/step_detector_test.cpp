@@ -235,5 +235,50 @@ TEST(StepDetector, ResetForgetsTheCadence) {
   EXPECT_EQ(d.step_period(), 0.0);
 }
 
+// Strikes after `t0` (s) of the walk `w` with `extra(t)` added to the anchor signal.
+template <class Extra>
+std::size_t strikes_after(const Walk& w, double t0, Extra extra,
+                          const StepDetectorSettings& s = {}) {
+  StepDetector d(s);
+  const auto imp = w.impacts();
+  std::size_t n = 0;
+  for (int k = 0; k < 3100; ++k) {
+    const double t = 0.01 * k;
+    if (auto h = d.update(t, w.value(t, imp) + extra(t)); h && h->t > t0) ++n;
+  }
+  return n;
+}
+
+TEST(StepDetector, OneHugeSampleDoesNotSilenceTheRestOfTheWalk) {
+  // One sample of 1e5 m/s^2 at 10 s: the running peak height jumps with it, then decays once no
+  // step reached the threshold for max_interval (reference_decay), and the steps come back.
+  const Walk w;
+  const auto spike = [](double t) { return std::abs(t - 10.0) < 0.005 ? 1e5 : 0.0; };
+  const std::size_t after = strikes_after(w, 25.0, spike);
+  EXPECT_EQ(after, strikes_after(w, 25.0, [](double) { return 0.0; }));  // the last 5 s: all
+  EXPECT_GE(after, 8U);
+  // Without the decay (a time constant far longer than the walk) the spike silences the rest.
+  StepDetectorSettings no_decay;
+  no_decay.reference_decay = 1e6;
+  EXPECT_EQ(strikes_after(w, 25.0, spike, no_decay), 0U);
+}
+
+TEST(StepDetector, SaturatedBurstDoesNotSilenceTheRestOfTheWalk) {
+  // 0.1 s at 16 g (157 m/s^2 along gravity) at 10 s.
+  const Walk w;
+  const auto burst = [](double t) { return t >= 10.0 && t < 10.1 ? 157.0 : 0.0; };
+  EXPECT_EQ(strikes_after(w, 25.0, burst), strikes_after(w, 25.0, [](double) { return 0.0; }));
+}
+
+TEST(StepDetector, ReferenceDoesNotDecayWhileStepsComeOnTime) {
+  // Continuous walking never waits max_interval: the decay changes nothing.
+  const Walk w;
+  StepDetectorSettings fast;
+  fast.reference_decay = 1e-3;
+  const Detected a = run(w), b = run(w, fast);
+  ASSERT_EQ(a.strikes.size(), b.strikes.size());
+  for (std::size_t k = 0; k < a.strikes.size(); ++k) EXPECT_EQ(a.strikes[k].t, b.strikes[k].t);
+}
+
 }  // namespace
 }  // namespace walkcompass

@@ -41,6 +41,20 @@ earlier_result() {
   GOOD=$(cksum < "$1")
 }
 unchanged() { [ "$(cksum < "$1")" = "$GOOD" ] || fail "$1 changed"; }
+# flagged FILE BIT: rows of the step CSV FILE whose flags have BIT set.
+flagged() {
+  awk -F, -v bit="$2" 'NR == 1 { for (i = 1; i <= NF; i++) if ($i == "flags") c = i; next }
+    int($c / bit) % 2 == 1 { n++ } END { print n + 0 }' "$1"
+}
+# after FILE T: rows of the step CSV FILE with t > T.
+after() { awk -F, -v t="$2" 'NR > 1 && $1 > t { n++ } END { print n + 0 }' "$1"; }
+# accel_spike FROM TO Z: the sample's accelerometer with z = Z on file lines FROM..TO.
+accel_spike() {
+  awk -F, -v a="$1" -v b="$2" -v z="$3" 'BEGIN { OFS = "," } NR >= a && NR <= b { $4 = z } { print }' \
+    "$SAMPLE/accelerometer.csv" > "$T/accelerometer.csv"
+  BEFORE=$(sums "$T")
+  "$WC" run "$SAMPLE" -o "$D/clean.csv" 2>/dev/null || fail "the run on the sample failed"
+}
 
 case $CASE in
   run_onto_accelerometer)
@@ -113,6 +127,29 @@ case $CASE in
     echo "walkcompass run killed by SIGTERM -> exit $RC"
     [ "$RC" -ne 0 ] || fail "exit 0 after SIGTERM"
     unchanged "$D/out.csv"; no_temp_left "$D" ;;
+  run_accel_spike)  # one sample of 1e5 m/s^2 at t = 60 s: counted, flagged, steps go on
+    accel_spike 12002 12002 100000
+    run_wc run "$T" -o "$D/out.csv"
+    expect 0 "warning: .*: [0-9]+ accelerometer sample\(s\) clipped at the sensor's range or beyond a body's acceleration \(1 of them replaced by the last plausible sample\): the steps around them carry flag 512"
+    [ "$(flagged "$D/out.csv" 512)" -gt "$(flagged "$D/clean.csv" 512)" ] || fail "no more rows flagged 512"
+    [ "$(after "$D/out.csv" 62)" -eq "$(after "$D/clean.csv" 62)" ] || fail "steps after the spike lost" ;;
+  run_accel_burst_16g)  # 0.1 s at 16 g from t = 60 s
+    accel_spike 12002 12021 156.9
+    run_wc run "$T" -o "$D/out.csv"
+    expect 0 "\(20 of them replaced by the last plausible sample\): the steps around them carry flag 512"
+    [ "$(flagged "$D/out.csv" 512)" -gt "$(flagged "$D/clean.csv" 512)" ] || fail "no more rows flagged 512"
+    [ "$(after "$D/out.csv" 62)" -eq "$(after "$D/clean.csv" 62)" ] || fail "steps after the burst lost" ;;
+  run_low_confidence_counted)  # rows whose sigma is above 45 deg: flag 1024, counted on stderr
+    run_wc run "$T" -o "$D/out.csv"
+    n=$(flagged "$D/out.csv" 1024)
+    expect 0 "heel strikes, [0-9]+ with a walking direction \($n of low confidence, flag 1024\)"
+    bad=$(awk -F, 'NR == 1 { for (i = 1; i <= NF; i++) { if ($i == "flags") c = i; if ($i == "heading_sigma_deg") s = i }; next }
+      $s != "" && $s + 0 > 45 && int($c / 1024) % 2 == 0 { n++ } END { print n + 0 }' "$D/out.csv")
+    [ "$bad" -eq 0 ] || fail "$bad rows with heading sigma above 45 deg not flagged 1024" ;;
+  hwa_onto_input)  # hwa's output folder is checked against its inputs too
+    run_wc hwa "$T" -o "$T"
+    expect 2 "is the recording.* itself: write the output elsewhere"
+    [ ! -e "$T/hwa_profiles.csv" ] || fail "an output was written" ;;
   convert_onto_itself)
     run_wc convert "$T" -o "$T"
     expect 2 "is the recording.* itself" ;;

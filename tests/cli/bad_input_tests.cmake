@@ -6,7 +6,8 @@ set(WC_BAD_INPUT_CASES
   run_onto_sidecar run_rerun_in_trace run_failed_keeps_earlier run_strict_keeps_earlier
   run_full_disk run_stdout_full run_no_directory run_sigterm_removes_temp
   convert_onto_itself convert_strict_keeps_trace convert_full_disk_keeps_trace batch_onto_input
-  eval_json_full_disk zip_same_as_folder zip_entry_outside unknown_csv_points_to_columns)
+  eval_json_full_disk zip_same_as_folder zip_entry_outside unknown_csv_points_to_columns
+  run_accel_spike run_accel_burst_16g run_low_confidence_counted hwa_onto_input)
 foreach(case IN LISTS WC_BAD_INPUT_CASES)
   add_test(NAME cli.output_${case} COMMAND sh ${CMAKE_CURRENT_SOURCE_DIR}/cli/bad_input_case.sh
     $<TARGET_FILE:walkcompass_cli> ${PROJECT_SOURCE_DIR}/data/sample

@@ -168,6 +168,8 @@ void register_hwa(CLI::App& app) {
   add_estimator_options(*cmd, args->est);
   add_strict_option(*cmd, args->strict);
   cmd->callback([args] {
+    // Refused before anything is read: an output folder that is one of the inputs.
+    io::check_output_not_input(args->outdir, args->corpus, "");
     io::InputSummary totals;
     std::map<Key, Profile> profiles;
     std::map<std::pair<std::string, std::string>, SignStats> signs;

@@ -19,7 +19,8 @@ void register_run(CLI::App& app) {
       "vector, phone frame), heading_deg (deg clockwise from true north), heading_sigma_deg,\n"
       "compass_heading_deg, north_x,_y,_z, north_source, step_period (s), impact (m/s^2), flags,\n"
       "local_sigma_deg (deg). flags: 1 warming up, 2 no gyroscope, 4 gap reset, 16 turning,\n"
-      "32 incomplete, 64 steps disagree, 128 weak stride (16, 64, 128: earlier steps' median).");
+      "32 incomplete, 64 steps disagree, 128 weak stride (16, 64, 128: earlier steps' median),\n"
+      "512 accelerometer clipped, 1024 low confidence (sigma above 45 deg).");
   struct Args {
     std::string trace;
     std::string output = "-";
@@ -75,8 +76,16 @@ void register_run(CLI::App& app) {
               << " magnetometer samples; ignored " << sum.rejected
               << " (out of time order or not finite); " << sum.gap_resets
               << " reset(s) by a sensor gap\n";
+    if (sum.saturated > 0)
+      std::cerr << "walkcompass: warning: " << args->trace << ": " << sum.saturated
+                << " accelerometer sample(s) clipped at the sensor's range or beyond a body's "
+                   "acceleration ("
+                << sum.implausible
+                << " of them replaced by the last plausible sample): the steps around them carry "
+                   "flag 512\n";
     std::cerr << "walkcompass: " << steps << " heel strikes, " << with_estimate
-              << " with a walking direction; placement:";
+              << " with a walking direction (" << sum.low_confidence
+              << " of low confidence, flag 1024); placement:";
     for (auto [p, n] : sum.placements) std::cerr << ' ' << to_string(p) << '=' << n;
     std::cerr << '\n';
     if (steps == 0)

@@ -93,6 +93,7 @@ RunSummary run_trace(const std::string& path, const EstimatorOptions& options,
         io::write_step_row(out, e);
       ++sum.steps;
       if (e.local) ++sum.with_estimate;
+      if (e.flags & kStepLowConfidence) ++sum.low_confidence;
       ++sum.placements[e.placement];
     }
   };
@@ -136,6 +137,8 @@ RunSummary run_trace(const std::string& path, const EstimatorOptions& options,
   }
   sum.rejected = est.rejected_samples();
   sum.gap_resets = est.gap_resets();
+  sum.saturated = est.saturated_samples();
+  sum.implausible = est.implausible_samples();
   sum.duration_s = any ? t_last - t_first : 0.0;
   return sum;
 }

@@ -20,6 +20,9 @@ struct RunSummary {
   std::size_t samples[3] = {0, 0, 0};  ///< accelerometer, gyroscope, magnetometer
   std::size_t rejected = 0;  ///< samples the estimator ignored (out of time order, not finite)
   std::size_t gap_resets = 0;  ///< estimator resets by a sensor gap
+  std::size_t saturated = 0;    ///< accelerometer samples clipped or beyond a body's (flag 512)
+  std::size_t implausible = 0;  ///< of which beyond a body's acceleration (replaced)
+  std::size_t low_confidence = 0;  ///< steps flagged low confidence (flag 1024)
   double duration_s = 0.0;  ///< first to last sample time of the recording
   std::map<Placement, std::size_t> placements;
 };

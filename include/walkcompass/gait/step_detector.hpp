@@ -22,6 +22,11 @@ struct StepDetectorSettings {
   double min_prominence = 0.6;    ///< m/s^2, smallest peak height above the preceding trough
   double relative_threshold = 0.35;  ///< 1, fraction of the running peak height a peak must reach
   double peak_memory = 4.0;       ///< s, time constant of the running peak height
+  /// s, after max_interval without a heel strike the running peak height decays with this time
+  /// constant, down to twice the median height of the last five strikes (not below: a pause
+  /// keeps the walk's reference): a spike that no later step can reach must not keep the
+  /// threshold up (about two step periods: a peak 10^4 times a step's is forgotten in ~10 s).
+  double reference_decay = 1.0;
   /// The anchor signal: false = acceleration along gravity (palm, swing, ear: paper 4.2.1);
   /// true = sum of the three accelerometer axes (pocket, paper 4.1). Chosen by placement unless
   /// `force_anchor` is set.
@@ -48,6 +53,9 @@ class StepDetector {
 
  private:
   void accept(const HeelStrike& h);
+  /// m/s^2, the running peak height at time t when the last strike was at `last` (s): decayed
+  /// after a pause longer than max_interval.
+  [[nodiscard]] double reference_at(double t, double last) const;
   double group_delay();
 
   StepDetectorSettings s_;
@@ -64,6 +72,9 @@ class StepDetector {
   double last_strike_t_ = -1e9;
   std::optional<HeelStrike> pending_;
   double intervals_[5] = {0, 0, 0, 0, 0};
+  double heights_[5] = {0, 0, 0, 0, 0};  // m/s^2, the last strikes' prominences, newest first
+  int n_heights_ = 0;
+  double floor_ = 1e300;  // m/s^2, twice their median (from three strikes on): the decay's floor
   int n_intervals_ = 0;
   double period_ = 0.0;
   double delay_period_ = -1.0;     // period_ for which delay_continuous_ was computed
