@@ -377,6 +377,8 @@ void write_sign_rule_csv(const std::string& path, const std::map<GroupUser, Sign
 }
 
 void run_hwa(const HwaArgs& args) {
+  // Refused before anything is read: an output folder that is one of the inputs.
+  io::check_output_not_input(args.outdir, args.corpus, "");
   HwaTotals t;
   for (const auto& root : args.corpus)
     for (const auto& dir : io::find_traces(root)) analyse_trace(args, dir, t);
