@@ -133,6 +133,10 @@ if(WALKCOMPASS_BUILD_TOOL)
   set_source_files_properties(tools/walkcompass/main.cpp PROPERTIES
     INCLUDE_DIRECTORIES ${PROJECT_BINARY_DIR}/include)
   install(TARGETS walkcompass_cli RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
+  # The placement classifier's features per step, for scripts/fit_placement.py (not installed).
+  add_executable(walkcompass_placement_features tools/placement_features/main.cpp)
+  target_link_libraries(walkcompass_placement_features PRIVATE walkcompass::walkcompass)
+  target_compile_options(walkcompass_placement_features PRIVATE ${WALKCOMPASS_WARNINGS})
 endif()
 
 # ---- install / package ----------------------------------------------------------------------

@@ -94,6 +94,11 @@ const Entry kEntries[] = {
     WC_SETTING(placement.block, closed(0.0, 10.0, "s")),
     WC_SETTING(placement.min_confidence, closed(0.0, 1.0)),
     WC_SETTING(placement.swing_max_up_y, closed(-1.0, 2.0)),
+    WC_SETTING(placement.frame_free, closed(0.0, 1.0)),
+    WC_SETTING(placement.limb_min_rotation, positive(100.0, "rad/s")),
+    WC_SETTING(placement.limb_min_swing_deg, positive(180.0, "deg")),
+    WC_SETTING(placement.swing_min_score, closed(-20.0, 20.0)),
+    WC_SETTING(placement.palm_min_up_z, closed(0.0, 2.0)),
 
     WC_SETTING(global.declination_deg, closed(-180.0, 180.0, "deg")),
     WC_SETTING(global.reference_field_ut, closed(0.0, 100.0, "uT")),

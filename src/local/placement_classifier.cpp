@@ -7,6 +7,12 @@
 namespace walkcompass {
 namespace {
 constexpr double kGravity = 9.80665;  // m/s^2
+constexpr double kPi = 3.14159265358979323846;
+// ln units, the distance from a threshold at which the confidence is 0.75: about one
+// within-placement spread of the features (docs/research/placement.md).
+constexpr double kMarginScale = 0.25;
+// 1 (cosine) per ln unit: the screen's facing is compared in cosines, 0.25 of one ~ 15 deg.
+constexpr double kUpZScale = 1.0;
 }
 
 PlacementClassifier::PlacementClassifier(const PlacementSettings& settings) : s_(settings) {}
@@ -22,23 +28,36 @@ void PlacementClassifier::update_accelerometer(double t, const Vec3& specific_fo
   const double dt = last_accel_t_ < 0.0 ? 0.0 : std::clamp(t - last_accel_t_, 0.0, 0.2);
   last_accel_t_ = t;
   const double dev = specific_force.norm() - kGravity;
+  const double along = specific_force.dot(up);
+  const double vert = along - kGravity;
+  const double horiz2 = std::max(specific_force.squaredNorm() - along * along, 0.0);
+  last_up_ = up;
   if (f_.weight == 0.0 && accel_block_.dt == 0.0) {
     f_.up = up;
     accel_ms_ = dev * dev;
+    accel_vert_ms_ = vert * vert;
+    accel_horiz_ms_ = horiz2;
   }
   accel_block_.dt += dt;
   accel_block_.up += dt * up;
   accel_block_.dev2 += dt * (dev * dev);
+  accel_block_.vert2 += dt * (vert * vert);
+  accel_block_.horiz2 += dt * horiz2;
   if (accel_block_.dt >= s_.block) fold_accel_block();
 }
 
 void PlacementClassifier::update_gyroscope(double t, const Vec3& rate) {
   const double dt = last_gyro_t_ < 0.0 ? 0.0 : std::clamp(t - last_gyro_t_, 0.0, 0.2);
   last_gyro_t_ = t;
-  if (!have_gyro_) gyro_ms_ = rate.squaredNorm();
+  const double yaw = rate.dot(last_up_);
+  if (!have_gyro_) {
+    gyro_ms_ = rate.squaredNorm();
+    gyro_vert_ms_ = yaw * yaw;
+  }
   have_gyro_ = true;
   gyro_block_.dt += dt;
   gyro_block_.rate2 += dt * rate.squaredNorm();
+  gyro_block_.vert2 += dt * (yaw * yaw);
   if (gyro_block_.dt >= s_.block) fold_gyro_block();
 }
 
@@ -48,6 +67,8 @@ void PlacementClassifier::fold_accel_block() noexcept {
     const double a = detail::one_minus_exp_neg(b.dt / s_.window);
     f_.up += a * (b.up / b.dt - f_.up);
     accel_ms_ += a * (b.dev2 / b.dt - accel_ms_);
+    accel_vert_ms_ += a * (b.vert2 / b.dt - accel_vert_ms_);
+    accel_horiz_ms_ += a * (b.horiz2 / b.dt - accel_horiz_ms_);
     f_.weight += b.dt;
   }
   accel_block_ = {};
@@ -58,6 +79,7 @@ void PlacementClassifier::fold_gyro_block() noexcept {
   if (b.dt > 0.0) {
     const double a = detail::one_minus_exp_neg(b.dt / s_.window);
     gyro_ms_ += a * (b.rate2 / b.dt - gyro_ms_);
+    gyro_vert_ms_ += a * (b.vert2 / b.dt - gyro_vert_ms_);
     gyro_weight_ += b.dt;
   }
   gyro_block_ = {};
@@ -71,11 +93,21 @@ PlacementFeatures PlacementClassifier::features() const noexcept {
   PlacementFeatures f = c.f_;
   f.accel_rms = std::sqrt(c.accel_ms_);
   f.gyro_rms = c.have_gyro_ ? std::sqrt(c.gyro_ms_) : 0.0;
+  f.gyro_vertical_rms = c.have_gyro_ ? std::sqrt(c.gyro_vert_ms_) : 0.0;
+  f.accel_vertical_rms = std::sqrt(c.accel_vert_ms_);
+  f.accel_horizontal_rms = std::sqrt(c.accel_horiz_ms_);
   return f;
 }
 
 void PlacementClassifier::update_heel_strike(double prominence) {
   f_.peak = f_.peak == 0.0 ? prominence : 0.8 * f_.peak + 0.2 * prominence;
+  // The same 5-strike average for the swing between successive strikes.
+  if (have_strike_up_) {
+    const double chord = (last_up_ - strike_up_).norm();
+    f_.step_swing = f_.step_swing == 0.0 ? chord : 0.8 * f_.step_swing + 0.2 * chord;
+  }
+  strike_up_ = last_up_;
+  have_strike_up_ = true;
 }
 
 PlacementDecision PlacementClassifier::decide() const {
@@ -87,6 +119,11 @@ PlacementDecision PlacementClassifier::decide() const {
 
 PlacementDecision PlacementClassifier::decide(const PlacementFeatures& f,
                                               const PlacementSettings& s) {
+  return s.frame_free ? decide_frame_free(f, s) : decide_mounted(f, s);
+}
+
+PlacementDecision PlacementClassifier::decide_mounted(const PlacementFeatures& f,
+                                                      const PlacementSettings& s) {
   // Nearest centroid in a normalised feature space: |up_z| (screen facing up: palm), |up_y| (phone
   // upright: pocket, ear), ln(gyroscope RMS) (limb rotation: swing > pocket > ear > palm) and
   // ln(acceleration RMS / heel-strike peak) (how much of the motion is impact). Centroids and the
@@ -132,6 +169,47 @@ PlacementDecision PlacementClassifier::decide(const PlacementFeatures& f,
   }
   // Confidence from the margin to the runner-up (in spreads): 0.5 spreads -> 0.5.
   const double confidence = 1.0 - std::exp(-(second - best) * std::log(2.0) / 0.5);
+  return {placement, confidence};
+}
+
+PlacementDecision PlacementClassifier::decide_frame_free(const PlacementFeatures& f,
+                                                         const PlacementSettings& s) {
+  // Three stages (docs/research/placement.md): on a limb or not (rotation across gravity, or
+  // without a gyroscope the up vector's swing amplitude); on a limb, swinging hand or pocket;
+  // off the limbs, palm or ear by the screen's facing. Every feature but the last is unchanged
+  // by a fixed rotation of the device frame. Confidence from the deciding stage's margin.
+  const double up_len = std::max(f.up.norm(), 1e-9);
+  const double wander = std::max(1.0 - up_len, 1e-4);     // 1 - |mean up|
+  const double swing_rad = 2.0 * std::sqrt(wander);       // rad, the up vector's swing amplitude
+  const bool have_gyro = f.gyro_rms > 0.0;
+  const double up_z = std::abs(f.up.z()) / up_len;
+  const bool screen_up = up_z > s.palm_min_up_z;
+  // ln(1 - |mean up|) against its value at the threshold amplitude: 1 - |mean up| = (a / 2)^2.
+  const double t = 0.5 * s.limb_min_swing_deg * kPi / 180.0;
+  const double wander_margin = std::log(wander) - std::log(t * t);
+  double limb_margin = wander_margin;  // ln units, > 0: on a limb
+  if (have_gyro) {
+    const double across = std::sqrt(
+        std::max(f.gyro_rms * f.gyro_rms - f.gyro_vertical_rms * f.gyro_vertical_rms, 0.0));
+    limb_margin = std::log(std::max(across, 0.05)) - std::log(s.limb_min_rotation);
+    // A phone with its screen up that rotates like a limb but does not swing like one is a
+    // hand held in front turning with the body (the palm's re-mounts keep the screen up).
+    if (screen_up) limb_margin = std::min(limb_margin, wander_margin);
+  }
+  Placement placement = Placement::unknown;
+  double margin = 0.0;
+  if (limb_margin > 0.0) {
+    const double score = std::log(std::max(f.accel_horizontal_rms, 0.05) /
+                                  std::max(f.accel_vertical_rms, 0.05)) +
+                         std::log(0.5 * swing_rad);
+    placement = score > s.swing_min_score ? Placement::swing : Placement::pocket;
+    margin = std::min(limb_margin, std::abs(score - s.swing_min_score));
+  } else {
+    placement = screen_up ? Placement::palm : Placement::ear;
+    margin = std::min(-limb_margin, std::abs(up_z - s.palm_min_up_z) / kUpZScale);
+  }
+  // 0.5 at a threshold (a coin toss between two), 0.75 a quarter of a ln unit away.
+  const double confidence = 1.0 - 0.5 * std::exp(-margin * std::log(2.0) / kMarginScale);
   return {placement, confidence};
 }
 

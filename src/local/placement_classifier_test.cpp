@@ -1,10 +1,17 @@
-// Unit tests of the nearest-centroid placement rules, on feature vectors built at (and between)
-// the class centroids of src/local/placement_classifier.cpp.
+// Unit tests of the placement classifier: the nearest-centroid rules, on feature vectors built at
+// (and between) the class centroids of src/local/placement_classifier.cpp, and the frame-free
+// rules (below).
 #include "walkcompass/local/placement_classifier.hpp"
 
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <map>
+#include <string>
+
+#include "walkcompass/estimator.hpp"
+#include "walkcompass/eval/remount.hpp"
+#include "walkcompass/io/trace_io.hpp"
 
 namespace walkcompass {
 namespace {
@@ -206,6 +213,166 @@ TEST(PlacementClassifier, BlockAveragesFollowThePerSampleAverages) {
   EXPECT_NEAR(cb.features().accel_rms, cs.features().accel_rms, 1e-12);
   EXPECT_LT((cb.features().up - cs.features().up).norm(), 1e-12);
 }
+
+// The frame-free rules (PlacementSettings::frame_free): three stages on features near the
+// placements' measured medians (docs/research/placement.md), and the decision's invariance
+// under re-mounting on the committed fixture (palm) and sample (pocket).
+namespace ff {
+
+PlacementSettings kFrameFree() {
+  PlacementSettings s;
+  s.frame_free = true;
+  return s;
+}
+
+constexpr double kDeg = 3.14159265358979323846 / 180.0;
+
+// Features of a phone whose mean up vector (device frame) has z component `up_z`, that swings
+// with amplitude `swing_deg` (|mean up| = 1 - (a / 2)^2), rotates at `across` rad/s across
+// gravity and `about` rad/s about it, with horizontal / vertical acceleration RMS h, v (m/s^2).
+PlacementFeatures features(double up_z, double swing_deg, double across, double about, double h,
+                           double v) {
+  PlacementFeatures f;
+  const double half = 0.5 * swing_deg * kDeg;
+  const double len = 1.0 - half * half;
+  f.up = len * Vec3(std::sqrt(1.0 - up_z * up_z), 0.0, up_z);
+  f.gyro_rms = std::hypot(across, about);
+  f.gyro_vertical_rms = about;
+  f.accel_horizontal_rms = h;
+  f.accel_vertical_rms = v;
+  f.weight = 10.0;
+  return f;
+}
+
+// Near the medians measured on the motion-capture walks (docs/research/placement.md).
+PlacementFeatures palm() { return features(0.99, 4.0, 0.25, 0.6, 0.8, 0.7); }
+PlacementFeatures ear() { return features(0.35, 5.0, 0.27, 0.7, 0.9, 0.8); }
+PlacementFeatures pocket() { return features(0.2, 12.0, 0.85, 1.0, 2.2, 1.7); }
+PlacementFeatures swing() { return features(0.1, 27.0, 1.6, 0.9, 4.5, 2.2); }
+
+TEST(PlacementFrameFree, EachPlacementsMediansAreItsOwnClass) {
+  const PlacementSettings s = kFrameFree();
+  EXPECT_EQ(PlacementClassifier::decide(palm(), s).placement, Placement::palm);
+  EXPECT_EQ(PlacementClassifier::decide(ear(), s).placement, Placement::ear);
+  EXPECT_EQ(PlacementClassifier::decide(pocket(), s).placement, Placement::pocket);
+  EXPECT_EQ(PlacementClassifier::decide(swing(), s).placement, Placement::swing);
+  for (const auto& f : {palm(), ear(), pocket(), swing()})
+    EXPECT_GE(PlacementClassifier::decide(f, s).confidence, s.min_confidence);
+}
+
+TEST(PlacementFrameFree, ConfidenceIsAHalfAtAThresholdAndGrowsAwayFromIt) {
+  const PlacementSettings s = kFrameFree();
+  PlacementFeatures f = pocket();
+  // Rotation across gravity exactly at the limb threshold: a coin toss between two.
+  f.gyro_vertical_rms = 0.0;
+  f.gyro_rms = s.limb_min_rotation * (1.0 + 1e-12);
+  EXPECT_NEAR(PlacementClassifier::decide(f, s).confidence, 0.5, 1e-6);
+  f.gyro_rms = 2.0 * s.limb_min_rotation;
+  EXPECT_GT(PlacementClassifier::decide(f, s).confidence, 0.75);
+}
+
+TEST(PlacementFrameFree, RotationAboutGravityIsNotALimb) {
+  // A phone at the ear while the walker turns fast: much rotation, all of it about gravity.
+  PlacementFeatures f = ear();
+  f.gyro_vertical_rms = 1.5;
+  f.gyro_rms = std::hypot(0.27, 1.5);
+  EXPECT_EQ(PlacementClassifier::decide(f, kFrameFree()).placement, Placement::ear);
+}
+
+TEST(PlacementFrameFree, AScreenUpPhoneMustAlsoSwingToBeOnALimb) {
+  // Held in front and turned with the body (rotation across gravity like a thigh's) but not
+  // swinging: palm. The same phone swinging like a thigh: pocket.
+  PlacementFeatures f = palm();
+  f.gyro_vertical_rms = 0.3;
+  f.gyro_rms = std::hypot(0.9, 0.3);
+  EXPECT_EQ(PlacementClassifier::decide(f, kFrameFree()).placement, Placement::palm);
+  PlacementFeatures g = pocket();
+  g.up = g.up.norm() * Vec3(0.1, 0.0, std::sqrt(1.0 - 0.01));
+  EXPECT_EQ(PlacementClassifier::decide(g, kFrameFree()).placement, Placement::pocket);
+}
+
+TEST(PlacementFrameFree, LimbDecisionsDoNotDependOnTheMount) {
+  // Pocket and swing under many orientations of the mean up vector (every feature but up is a
+  // length): the same placement.
+  for (int i = 0; i < 64; ++i) {
+    const Quat q(Eigen::AngleAxisd(0.37 * i, Vec3(std::sin(1.3 * i), std::cos(0.7 * i), 0.5)
+                                                  .normalized()));
+    for (const auto& [f, want] : {std::pair{pocket(), Placement::pocket},
+                                  std::pair{swing(), Placement::swing}}) {
+      PlacementFeatures g = f;
+      g.up = q * f.up;
+      EXPECT_EQ(PlacementClassifier::decide(g, kFrameFree()).placement, want) << i;
+    }
+  }
+}
+
+TEST(PlacementFrameFree, WithoutGyroscopeTheSwingAmplitudeDecidesTheLimb) {
+  PlacementFeatures p = pocket(), e = ear();
+  p.gyro_rms = p.gyro_vertical_rms = 0.0;
+  e.gyro_rms = e.gyro_vertical_rms = 0.0;
+  EXPECT_EQ(PlacementClassifier::decide(p, kFrameFree()).placement, Placement::pocket);
+  EXPECT_EQ(PlacementClassifier::decide(e, kFrameFree()).placement, Placement::ear);
+}
+
+TEST(PlacementFrameFree, StreamedFeaturesAreLengthsOfTheSamples) {
+  // A constant specific force of 11 m/s^2 at 30 deg from up and a rate of 1 rad/s about up:
+  // vertical and horizontal RMS and the rotation about gravity come out as their components.
+  PlacementClassifier c;
+  const Vec3 up = Vec3(1.0, 2.0, 2.0).normalized();
+  const Vec3 across = up.cross(Vec3::UnitX()).normalized();
+  const Vec3 a = 11.0 * (std::cos(30.0 * kDeg) * up + std::sin(30.0 * kDeg) * across);
+  for (int i = 0; i < 1000; ++i) {
+    c.update_accelerometer(0.01 * i, a, up);
+    c.update_gyroscope(0.01 * i + 0.005, 1.0 * up + 0.5 * across);
+  }
+  const PlacementFeatures f = c.features();
+  EXPECT_NEAR(f.accel_vertical_rms, std::abs(11.0 * std::cos(30.0 * kDeg) - 9.80665), 1e-9);
+  EXPECT_NEAR(f.accel_horizontal_rms, 11.0 * std::sin(30.0 * kDeg), 1e-9);
+  EXPECT_NEAR(f.gyro_vertical_rms, 1.0, 1e-9);
+  EXPECT_NEAR(f.gyro_rms, std::hypot(1.0, 0.5), 1e-9);
+  EXPECT_NEAR(f.up.norm(), 1.0, 1e-9);
+}
+
+TEST(PlacementFrameFree, ForcedPlacementSkipsTheRules) {
+  PlacementSettings s = kFrameFree();
+  s.forced = Placement::ear;
+  PlacementClassifier c(s);
+  EXPECT_EQ(c.decide().placement, Placement::ear);
+  EXPECT_EQ(c.decide().confidence, 1.0);
+}
+
+// The placement the classifier gives most of a recording's step events.
+Placement majority(const Trace& trace) {
+  std::map<Placement, int> n;
+  EstimatorSettings s;
+  s.placement.frame_free = true;
+  for (const StepEvent& e : run_estimator(trace, s)) ++n[e.placement];
+  Placement best = Placement::unknown;
+  for (const auto& [p, k] : n)
+    if (best == Placement::unknown || k > n[best]) best = p;
+  return best;
+}
+
+void expect_same_placement_remounted(const std::string& dir, Placement want) {
+  const Trace trace = io::read_trace(dir);
+  EXPECT_EQ(majority(trace), want) << dir << " as recorded";
+  const auto mounts = eval::draw_mounts(6, 3, eval::mount_kind_of(want));
+  for (std::size_t m = 0; m < mounts.size(); ++m)
+    EXPECT_EQ(majority(eval::remount(trace, mounts[m])), want) << dir << ", mount " << m;
+}
+
+TEST(PlacementFrameFreeRemount, TheFixturesPalmStaysPalm) {
+  expect_same_placement_remounted(std::string(WALKCOMPASS_SOURCE_DIR) +
+                                      "/data/fixtures/inria-iphone5-palm",
+                                  Placement::palm);
+}
+
+TEST(PlacementFrameFreeRemount, TheSamplesPocketStaysPocketUnderAnyRotation) {
+  expect_same_placement_remounted(std::string(WALKCOMPASS_SOURCE_DIR) + "/data/sample",
+                                  Placement::pocket);
+}
+
+}  // namespace ff
 
 }  // namespace
 }  // namespace walkcompass

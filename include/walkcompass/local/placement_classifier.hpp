@@ -23,8 +23,32 @@ struct PlacementSettings {
   /// 1, cosine of the angle between the phone's top edge (+y) and up above which it is not taken
   /// to swing in the hand (0.3: 17 deg above level): a phone swinging in a hanging hand hangs top
   /// edge down or level, at the ear it is up. > 1: no such rule
-  /// (docs/research/constants-local.md).
+  /// (docs/research/constants-local.md). Not used by the frame-free rules.
   double swing_max_up_y = 0.3;
+  /// false: nearest centroid on the phone's orientation to gravity, gyroscope and impact
+  /// energies (fitted on two walkers' grips; wrong on most re-mounted pocket and swing steps).
+  /// true: the frame-free rules below (docs/research/placement.md). Off by default until the
+  /// ear's start-of-walk transient is fixed (called swing while the phone is raised: more ear
+  /// flips).
+  bool frame_free = false;
+  // The decision uses only features that a fixed rotation of the phone in its holder leaves
+  // unchanged, except the screen's facing, which only tells palm from ear
+  // (docs/research/placement.md; thresholds fitted by scripts/fit_placement.py).
+  /// rad/s, RMS rotation rate across gravity above which the phone is on a limb (thigh pocket,
+  /// swinging hand): a limb pitches at every stride, a hand held in front or the head mostly
+  /// turns with the body, about gravity.
+  double limb_min_rotation = 0.604;
+  /// deg, without a gyroscope: swing amplitude of the device-frame up vector (2 sqrt(1 - |mean
+  /// up|)) above which the phone is on a limb.
+  double limb_min_swing_deg = 9.4;
+  /// 1 (ln), on a limb: ln(horizontal / vertical acceleration RMS) + ln(swing amplitude / 2,
+  /// rad) above which it swings in the hand rather than sits in a pocket: a swinging hand
+  /// travels a wider arc than a thigh and accelerates more across gravity than along it.
+  double swing_min_score = -1.288;
+  /// 1, |cosine| between the screen normal and up above which a phone off the limbs is in the
+  /// palm rather than at the ear (0.5: 60 deg; at the ear the screen faces the cheek, near
+  /// vertical; read in the palm it faces up).
+  double palm_min_up_z = 0.5;
   /// When not unknown, skip the classifier and use this placement (e.g. from meta.json).
   Placement forced = Placement::unknown;
 };
@@ -35,6 +59,15 @@ struct PlacementFeatures {
   double accel_rms = 0.0;      ///< m/s^2, RMS of |a| - g
   double peak = 0.0;           ///< m/s^2, mean heel-strike prominence
   double weight = 0.0;         ///< s of data behind the averages
+  // Frame-free features (unchanged by any fixed rotation of the device frame;
+  // docs/research/placement.md). `up`'s length is one too: 1 for a phone that keeps its
+  // orientation to gravity, less the more it wanders (a swinging limb).
+  double gyro_vertical_rms = 0.0;  ///< rad/s, RMS of the rotation rate about gravity (yaw)
+  double accel_vertical_rms = 0.0;    ///< m/s^2, RMS of the specific force along up, minus g
+  double accel_horizontal_rms = 0.0;  ///< m/s^2, RMS of the specific force across up
+  /// 1 (chord), mean distance between the device-frame up vectors at successive heel strikes:
+  /// a limb (thigh, swinging arm) is at the other end of its swing one step later.
+  double step_swing = 0.0;
 };
 
 struct PlacementDecision {
@@ -58,6 +91,12 @@ class PlacementClassifier {
   /// The rules alone, on given features (for tests and analysis).
   [[nodiscard]] static PlacementDecision decide(const PlacementFeatures& f,
                                                 const PlacementSettings& s);
+  /// The nearest-centroid rules (PlacementSettings::frame_free false).
+  [[nodiscard]] static PlacementDecision decide_mounted(const PlacementFeatures& f,
+                                                        const PlacementSettings& s);
+  /// The frame-free rules (PlacementSettings::frame_free true).
+  [[nodiscard]] static PlacementDecision decide_frame_free(const PlacementFeatures& f,
+                                                           const PlacementSettings& s);
 
  private:
   // Time-weighted sums of the samples since the last exponential step (PlacementSettings::block).
@@ -65,10 +104,13 @@ class PlacementClassifier {
     double dt = 0.0;            // s
     Vec3 up = Vec3::Zero();     // s
     double dev2 = 0.0;          // s (m/s^2)^2
+    double vert2 = 0.0;         // s (m/s^2)^2, along up, minus g
+    double horiz2 = 0.0;        // s (m/s^2)^2, across up
   };
   struct GyroBlock {
     double dt = 0.0;    // s
     double rate2 = 0.0; // s (rad/s)^2
+    double vert2 = 0.0; // s (rad/s)^2, about up
   };
   void fold_accel_block() noexcept;
   void fold_gyro_block() noexcept;
@@ -78,6 +120,10 @@ class PlacementClassifier {
   double last_accel_t_ = -1.0;
   double last_gyro_t_ = -1.0;
   double gyro_ms_ = 0.0, accel_ms_ = 0.0, gyro_weight_ = 0.0;
+  double gyro_vert_ms_ = 0.0, accel_vert_ms_ = 0.0, accel_horiz_ms_ = 0.0;
+  Vec3 last_up_ = Vec3::UnitZ();    // device frame, unit: the latest accelerometer sample's
+  Vec3 strike_up_ = Vec3::Zero();   // device frame, unit: up at the previous heel strike
+  bool have_strike_up_ = false;
   bool have_gyro_ = false;
   AccelBlock accel_block_;
   GyroBlock gyro_block_;
