@@ -24,6 +24,10 @@ enum StepFlags : std::uint32_t {
   /// the stride's forward signal is weak against the walk's (LocalDirectionSettings::
   /// min_relative_strength): not used in the median, no sign vote
   kStepWeak = 1u << 7,
+  /// held in front, the output is not the phone's levelled +y (portrait) axis: the walk's
+  /// estimates put the phone landscape, or the walker goes against its top edge
+  /// (LocalDirectionSettings::palm_axis_prior)
+  kStepOffPhoneAxis = 1u << 8,
 };
 
 /// One detected heel strike and the walking direction estimated for it.

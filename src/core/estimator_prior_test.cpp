@@ -46,49 +46,40 @@ EstimatorSettings palm_settings(double prior) {
   return s;
 }
 
-TEST(PalmAxisPrior, OnByDefaultWithTheEvidenceTest) {
+TEST(PalmAxisPrior, OnByDefault) {
   const LocalDirectionSettings s;
   EXPECT_EQ(s.palm_axis_prior, 1.0);
-  EXPECT_LT(s.palm_axis_hold_deg, s.palm_axis_gate_deg);  // the walk's own evidence is consulted
+  EXPECT_GT(s.palm_reverse_steps, 1);
 }
 
-// Without the evidence test: the plain pull.
-EstimatorSettings unconditional(double prior) {
-  EstimatorSettings s = palm_settings(prior);
-  s.local.palm_axis_hold_deg = s.local.palm_axis_gate_deg;
-  return s;
+// Share of the events with a local direction that carry kStepOffPhoneAxis.
+double off_axis_share(const Trace& trace, const EstimatorSettings& s) {
+  int n = 0, off = 0;
+  for (const auto& e : run_estimator(trace, s)) {
+    if (!e.local) continue;
+    ++n;
+    off += (e.flags & kStepOffPhoneAxis) != 0;
+  }
+  EXPECT_GT(n, 30);
+  return n > 0 ? static_cast<double>(off) / n : 0.0;
 }
 
-TEST(PalmAxisPrior, SnapsAPhoneHeldNearlySquare) {
-  // Held 4 deg off square: the estimates sit within palm_axis_hold_deg of +y, so once
-  // palm_axis_hold_steps estimates are in (~25 s), the estimate is the axis: most of a 90 s walk.
-  const Trace trace = palm_walk(4.0, 90.0);
-  const Result free = run(trace, palm_settings(0.0));
-  const Result snapped = run(trace, palm_settings(1.0));
-  EXPECT_LT(free.error_deg, 8.0);
-  EXPECT_LT(snapped.from_y_deg, 1.0);
-  EXPECT_GT(free.from_y_deg, snapped.from_y_deg + 1.5);
-  EXPECT_NEAR(snapped.error_deg, 4.0, 3.0);
-}
-
-TEST(PalmAxisPrior, LeavesAPhoneHeldOffSquareToItsEstimate) {
-  // Held 15 deg off square: the walk's estimates say so (their median is ~15 deg from +y, beyond
-  // palm_axis_hold_deg), so the default keeps the estimate, which follows the walk ...
+TEST(PalmAxisPrior, PortraitTheOutputIsThePhonesAxis) {
+  // Held in portrait 15 deg off square: the output is the phone's levelled +y (so 15 deg off the
+  // walk: the phone points where it points), with no kStepOffPhoneAxis; the estimate alone
+  // follows the walk here, but on real held-in-front walks it is the worse of the two.
   const Trace trace = palm_walk(15.0);
   const Result free = run(trace, palm_settings(0.0));
   const Result by_default = run(trace, palm_settings(1.0));
   EXPECT_LT(free.error_deg, 8.0);
   EXPECT_GT(free.from_y_deg, 8.0);
-  EXPECT_NEAR(by_default.error_deg, free.error_deg, 1.0);
-  EXPECT_GT(by_default.from_y_deg, 8.0);
-  // ... where the unconditional pull takes the phone's +y axis (and so is 15 deg off the walk).
-  const Result snapped = run(trace, unconditional(1.0));
-  EXPECT_LT(snapped.from_y_deg, 1.0);
-  EXPECT_NEAR(snapped.error_deg, 15.0, 4.0);
+  EXPECT_LT(by_default.from_y_deg, 1.0);
+  EXPECT_NEAR(by_default.error_deg, 15.0, 4.0);
+  EXPECT_EQ(off_axis_share(trace, palm_settings(1.0)), 0.0);
   // Half the pull: in between.
-  const Result half = run(trace, unconditional(0.5));
+  const Result half = run(trace, palm_settings(0.5));
   EXPECT_LT(half.from_y_deg, free.from_y_deg - 3.0);
-  EXPECT_GT(half.from_y_deg, snapped.from_y_deg + 3.0);
+  EXPECT_GT(half.from_y_deg, by_default.from_y_deg + 3.0);
 }
 
 // A phone that bounces with the body (held rigidly: all of the trunk's 3 cm bounce, a weak
@@ -109,74 +100,48 @@ Trace bouncing_palm_walk(double yaw_deg, double accel_bias_x, double forward_mps
   return sim::simulate(s);
 }
 
-TEST(PalmAxisPrior, PullsABouncingPhoneWhoseEstimateTheVerticalsErrorTurned) {
-  const Trace trace = bouncing_palm_walk(0.0, -1.0);
-  EstimatorSettings evidence_only = palm_settings(1.0);
-  evidence_only.local.palm_axis_tilt_deg = 0.0;
-  const Result free = run(trace, palm_settings(0.0));
-  const Result without = run(trace, evidence_only);
-  const Result by_default = run(trace, palm_settings(1.0));
-  // Held square, estimated 15-20 deg off: the evidence test alone takes that for a phone held off
-  // square ...
-  EXPECT_GT(free.error_deg, 12.0);
-  EXPECT_NEAR(without.error_deg, free.error_deg, 1.0);
-  // ... while the default sees that the estimates cannot resolve it (palm_axis_tilt_deg x their
-  // sensitivity is beyond their offset) and takes the screen axis.
-  EXPECT_LT(by_default.from_y_deg, 1.0);
-  EXPECT_LT(by_default.error_deg, 6.0);
+TEST(PalmAxisPrior, ABouncingPhoneWhoseEstimateTheVerticalsErrorTurnedIsOnItsAxis) {
+  // Held square, estimated 15-60 deg off by an accelerometer bias: the output is the axis.
+  for (const double bias : {-1.0, -2.5}) {
+    const Trace trace = bouncing_palm_walk(0.0, bias, bias < -2.0 ? 0.02 : 0.05);
+    const Result free = run(trace, palm_settings(0.0));
+    const Result by_default = run(trace, palm_settings(1.0));
+    EXPECT_GT(free.error_deg, 12.0) << bias;
+    EXPECT_LT(by_default.from_y_deg, 1.0) << bias;
+    EXPECT_LT(by_default.error_deg, 10.0) << bias;
+  }
 }
 
-// With a weaker forward surge (2 cm/s) the rule's sensitivity to the vertical's error is so large
-// that palm_axis_tilt_deg x it spans the 40 deg gate.
-Trace very_bouncing_palm_walk(double yaw_deg, double accel_bias_x) {
-  return bouncing_palm_walk(yaw_deg, accel_bias_x, 0.02);
+// Held landscape and looked at: turned a quarter about the screen normal (yaw), the far edge
+// raised by `tilt_deg` toward the face (roll about the phone's y, the sign per quarter).
+Trace landscape_walk(double yaw_deg, double tilt_deg) {
+  sim::SimSettings s;
+  s.seed = 5;
+  s.placement = Placement::palm;
+  s.phone_yaw_deg = yaw_deg;
+  s.phone_roll_deg = yaw_deg < 0.0 ? -tilt_deg : tilt_deg;
+  s.duration_s = 40.0;
+  return sim::simulate(s);
 }
 
-TEST(PalmAxisPrior, BeyondTheGateTooWhereTheBlurSpansIt) {
-  // Held square, a bias of 2.5 m/s^2 across the phone: the estimate alone sits ~60 deg off +y,
-  // beyond the 40 deg gate and nearer +-x than +-y. An offset that large is still what a square
-  // phone's estimates look like here, so the default takes the portrait axis (ms-ilc: a fifth of
-  // the events sat 20-60 deg off +y). With the gate alone it would stay (and a pair chosen by
-  // the estimates would be landscape, 90 deg off).
-  const Trace trace = very_bouncing_palm_walk(0.0, -2.5);
-  const Result free = run(trace, palm_settings(0.0));
-  const Result by_default = run(trace, palm_settings(1.0));
-  EXPECT_GT(free.from_y_deg, 50.0);
-  EXPECT_LT(by_default.from_y_deg, 1.0);
-  EXPECT_LT(by_default.error_deg, 10.0);
+TEST(PalmAxisPrior, LandscapeTheOutputDepartsFromYAndSaysSo) {
+  // Tilted 30 deg toward the face, the raised edge is the one ahead: the walk's pair is x, the
+  // output follows the walk (90 deg from +y) and the events say kStepOffPhoneAxis.
+  for (const double yaw : {-90.0, 90.0}) {
+    const Trace trace = landscape_walk(yaw, 30.0);
+    const Result r = run(trace, palm_settings(1.0));
+    EXPECT_LT(r.error_deg, 8.0) << yaw;
+    EXPECT_NEAR(r.from_y_deg, 90.0, 8.0) << yaw;
+    EXPECT_GT(off_axis_share(trace, palm_settings(1.0)), 0.95) << yaw;
+  }
 }
 
-TEST(PalmAxisPrior, AVeryBouncingPhoneHeldLandscapeIsTakenForPortrait) {
-  // The price: the same walk with an exact vertical, the phone held landscape (+x forward). Its
-  // estimates are right, but they cannot tell the pairs apart, and the default takes portrait.
-  const Trace trace = very_bouncing_palm_walk(90.0, 0.0);
-  EstimatorSettings evidence_only = palm_settings(1.0);
-  evidence_only.local.palm_axis_tilt_deg = 0.0;
-  const Result free = run(trace, palm_settings(0.0));
-  EXPECT_LT(free.error_deg, 10.0);
-  EXPECT_LT(run(trace, evidence_only).error_deg, 10.0);
+TEST(PalmAxisPrior, ALandscapePhoneHeldFlatIsTakenForPortrait) {
+  // The price: held flatter than palm_min_tilt_deg the tilt says nothing (an accelerometer's
+  // bias tilts it that much), and the estimates are no evidence: portrait, 90 deg off.
+  const Trace trace = landscape_walk(-90.0, 5.0);
+  EXPECT_LT(run(trace, palm_settings(0.0)).error_deg, 10.0);
   EXPECT_NEAR(run(trace, palm_settings(1.0)).error_deg, 90.0, 10.0);
-}
-
-TEST(PalmAxisPrior, ABouncingPhoneHeldOffSquareIsPulledToo) {
-  // The price (docs/accuracy.md, "ms-ilc palm"): the same bouncing walk with an exact vertical
-  // and the phone held 15 deg off square. The estimate is right, but its offset is within what
-  // an unseen error of the vertical could make, so the default takes the screen axis.
-  const Trace trace = bouncing_palm_walk(15.0, 0.0);
-  EstimatorSettings evidence_only = palm_settings(1.0);
-  evidence_only.local.palm_axis_tilt_deg = 0.0;
-  EXPECT_LT(run(trace, evidence_only).error_deg, 3.0);
-  EXPECT_NEAR(run(trace, palm_settings(1.0)).error_deg, 15.0, 3.0);
-}
-
-TEST(PalmAxisPrior, LeavesAPhoneHeldFarOffSquareAlone) {
-  // Held 45 deg off square, 45 deg from both +y and +x: every screen axis is beyond the 40 deg
-  // gate, so there is no pull.
-  const Trace trace = palm_walk(45.0);
-  const Result free = run(trace, palm_settings(0.0));
-  const Result prior = run(trace, unconditional(1.0));
-  EXPECT_NEAR(prior.error_deg, free.error_deg, 1.0);
-  EXPECT_LT(prior.error_deg, 10.0);
 }
 
 TEST(PalmTurnLead, TurnsTheEstimateTowardTheTurnByAtanOfLeadTimesRate) {

@@ -43,6 +43,16 @@ double end_of_turn(const Trace& trace, double after) {
 
 class EstimatorSim : public ::testing::TestWithParam<Placement> {};
 
+// Any mount, except held in front: a phone held in the palm is looked at (its screen toward the
+// face, texting posture), and the palm prior takes its own axis (LocalDirectionSettings::
+// palm_axis_prior), so a uniformly random mount there is not a phone held in front.
+void mount(sim::SimSettings& s) {
+  if (s.placement == Placement::palm)
+    s.phone_pitch_deg = 30.0;
+  else
+    mount(s);
+}
+
 TEST_P(EstimatorSim, ConvergesWithinThreeStepsAfterUTurn) {
   // Seed 13: at the ear the strides into and out of the turn came out reversed and outvoted the
   // others until the 5th step (before kStepStepsDisagree).
@@ -50,7 +60,7 @@ TEST_P(EstimatorSim, ConvergesWithinThreeStepsAfterUTurn) {
     sim::SimSettings s;
     s.seed = seed;
     s.placement = GetParam();
-    s.random_orientation = true;
+    mount(s);
     s.path = sim::parse_path("stand:1,walk:15,uturn,walk:15", 0.0);
     const Trace trace = sim::simulate(s);
     const double turn_end = end_of_turn(trace, 10.0);
@@ -84,17 +94,20 @@ TEST_P(EstimatorSim, SignRightWalkingBackward) {
   sim::SimSettings s;
   s.seed = 21;
   s.placement = GetParam();
-  s.random_orientation = true;
+  mount(s);
   s.path = sim::parse_path("stand:1,walk:10,back:25", 0.0);
   const Trace trace = sim::simulate(s);
   const auto scored = score(trace, GetParam());
+  // In the palm the output goes against the phone's top edge only after palm_reverse_steps
+  // estimates in a row do (~6 s after the change with the vote: sign errors are shorter).
+  const double start = GetParam() == Placement::palm ? 19.0 : 13.0;
   int back = 0, right = 0;
   for (const auto& sc : scored) {
-    if (sc.t < 13.0) continue;  // after the change of direction
+    if (sc.t < start) continue;  // after the change of direction
     ++back;
     right += sc.error_deg < 90.0;
   }
-  ASSERT_GT(back, 30);
+  ASSERT_GT(back, GetParam() == Placement::palm ? 25 : 30);
   EXPECT_GE(static_cast<double>(right) / back, 0.95) << right << " of " << back;
 }
 
@@ -102,7 +115,7 @@ TEST_P(EstimatorSim, StraightWalkIsAccurate) {
   sim::SimSettings s;
   s.seed = 31;
   s.placement = GetParam();
-  s.random_orientation = true;
+  mount(s);
   s.duration_s = 40.0;
   const Trace trace = sim::simulate(s);
   auto scored = score(trace, GetParam());

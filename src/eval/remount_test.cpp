@@ -92,10 +92,11 @@ struct RemountMoves {
   std::vector<double> local_deg, heading_deg;
 };
 
-RemountMoves remount_moves(const std::string& dir) {
+RemountMoves remount_moves(const std::string& dir, double palm_axis_prior) {
   const Trace trace = io::read_trace(dir);
   EstimatorSettings settings;
   settings.placement.forced = trace.meta.placement;
+  settings.local.palm_axis_prior = palm_axis_prior;
   const auto base = run_estimator(trace, settings);
   EXPECT_GT(base.size(), 20U) << dir;
   RemountMoves m;
@@ -118,8 +119,9 @@ RemountMoves remount_moves(const std::string& dir) {
   return m;
 }
 
-void expect_moves_below(const std::string& dir, double median_deg, double share_far) {
-  const RemountMoves m = remount_moves(dir);
+void expect_moves_below(const std::string& dir, double median_deg, double share_far,
+                        double palm_axis_prior = 1.0) {
+  const RemountMoves m = remount_moves(dir, palm_axis_prior);
   ASSERT_FALSE(m.local_deg.empty()) << dir;
   const auto far = std::count_if(m.local_deg.begin(), m.local_deg.end(), [](double d) { return d > 10.0; });
   const double far_share = static_cast<double>(far) / static_cast<double>(m.local_deg.size());
@@ -133,7 +135,9 @@ void expect_moves_below(const std::string& dir, double median_deg, double share_
 }
 
 TEST(Remount, PlacementGivenFixtureEventsNearlyUnchanged) {
-  expect_moves_below(kSource + "/data/fixtures/inria-iphone5-palm", 1.0, 0.05);
+  // The direction rules, without the palm prior: the prior takes the phone's own axis, so a
+  // quarter turn about the screen normal is a real change of where the phone points.
+  expect_moves_below(kSource + "/data/fixtures/inria-iphone5-palm", 1.0, 0.05, 0.0);
 }
 
 TEST(Remount, PlacementGivenSampleEventsNearlyUnchanged) {

@@ -32,10 +32,7 @@ Vec3 median_direction(const std::vector<Vec3>& v, const Vec3& up, std::vector<do
 
 StrideDirectionFilter::WalkState::WalkState(const LocalDirectionSettings& s)
     : done(kMaxHistorySteps),
-      axis_offsets_y(steps_capacity(s.palm_axis_hold_steps)),
-      axis_offsets_x(axis_offsets_y.capacity()),
-      axis_pairs(axis_offsets_y.capacity()),
-      tilt_sensitivities(axis_offsets_y.capacity()),
+      axis_pairs(steps_capacity(s.palm_axis_hold_steps)),
       strengths(steps_capacity(s.strength_steps)) {}
 
 StrideDirectionFilter::StrideDirectionFilter(const LocalDirectionSettings& settings)
@@ -44,7 +41,7 @@ StrideDirectionFilter::StrideDirectionFilter(const LocalDirectionSettings& setti
   same_w.reserve(kMaxHistorySteps);
   median_scratch.reserve(kMaxHistorySteps);
   spread_scratch.reserve(kMaxHistorySteps);
-  offset_scratch.reserve(std::max(state_.axis_offsets_y.capacity(), state_.strengths.capacity()));
+  offset_scratch.reserve(state_.strengths.capacity());
 }
 
 StrideEstimate StrideDirectionFilter::update(const StepWindow& w, Placement placement,
@@ -69,7 +66,7 @@ StrideEstimate StrideDirectionFilter::update(const StepWindow& w, Placement plac
   // The palm's screen-axis prior and turn lead are ours, not the paper's: its rules as written
   // (LdeMethod::paper) go without them.
   if (placement == Placement::palm && s_.method != LdeMethod::paper) {
-    axis = apply_axis_prior(axis, up);
+    axis = apply_axis_prior(axis, up, out.flags);
     axis = apply_turn_lead(axis, up);
   }
   out.local = axis;
@@ -118,10 +115,9 @@ void StrideDirectionFilter::screen(std::optional<StepDirection>& dir, const Plac
 
 // Keeps the stride's raw direction (device frame at its heel strike) for the filter.
 void StrideDirectionFilter::remember(const std::optional<StepDirection>& dir, const StepWindow& w,
-                                     Placement placement) {
+                                     Placement /*placement*/) {
   DoneStep d;
   d.index = w.index;
-  if (dir && placement == Placement::palm) state_.tilt_sensitivities.push_back(dir->tilt_sensitivity);
   if (dir) {
     d.local = (w.orientation_at_t.conjugate() * dir->world).normalized();
     d.strength = dir->strength;
@@ -197,25 +193,19 @@ double StrideDirectionFilter::local_sigma(const Vec3& axis, const PlacementRule&
   return std::max(s_.sigma_floor_deg, k * *mid);
 }
 
-// Palm prior: a phone held in the palm is looked at, so it is mostly held square to the walk,
-// one of its screen axes (+-y portrait, +-x landscape) near the walking direction. Pull the
-// estimate toward the walk's levelled screen axis when it lies within the gate, but only
-// while this walk's estimates sit near that axis: the median signed angle of the last
-// palm_axis_hold_steps estimates from it is within palm_axis_hold_deg (a phone held 15 deg or
-// more off square gives estimates that far off, and keeps them), or within what an unseen error
-// of the vertical could turn them by (palm_axis_tilt_deg x their median tilt sensitivity: a
-// phone that bounces with the body).
-// The sign stays the estimate's (walking backward still reverses it). docs/accuracy.md,
-// "Palm screen-axis prior".
-Vec3 StrideDirectionFilter::apply_axis_prior(const Vec3& axis, const Vec3& gravity_dir) {
+// Palm prior: a phone held in front is looked at, so it points where its holder walks: the
+// output is the walk's levelled screen axis (+-y portrait, +-x landscape). The estimates'
+// offset from that axis is no evidence of a phone held off square: on every held-in-front set
+// the phone's axis is nearer the walk than the estimate, and a fifth of the estimates stray
+// 20-60 deg (docs/research/local-direction.md, "Palm: the phone's own axis").
+Vec3 StrideDirectionFilter::apply_axis_prior(const Vec3& axis, const Vec3& gravity_dir,
+                                             std::uint32_t& flags) {
   const LocalDirectionSettings& ls = s_;
   if (ls.palm_axis_prior <= 0.0) return axis;
-  // Per screen-axis pair (y: portrait, x: landscape), its levelled axis on the estimate's side
-  // and the estimate's signed angle from it (deg).
+  // Per screen-axis pair (y: portrait, x: landscape), its levelled axis on the estimate's side.
   struct Pair {
     Vec3 axis = Vec3::Zero();
     double dot = -2.0;
-    double off_deg = 0.0;
     bool level = false;
   };
   Pair pairs[2];
@@ -225,47 +215,37 @@ Vec3 StrideDirectionFilter::apply_axis_prior(const Vec3& axis, const Vec3& gravi
     if (h.norm() < 0.3) continue;  // this axis points mostly up or down
     h.normalize();
     if (h.dot(axis) < 0.0) h = -h;
-    pairs[k] = {h, h.dot(axis), std::atan2(h.cross(axis).dot(gravity_dir), h.dot(axis)) * 180.0 / kPi, true};
+    pairs[k] = {h, h.dot(axis), true};
   }
   if (!pairs[0].level && !pairs[1].level) return axis;  // the phone lies on its side
-  // The walk's pair: portrait (y), unless the last palm_axis_hold_steps estimates were
-  // mostly nearer the x pair (a phone held landscape). Not this estimate's nearest pair: an
-  // estimate that wanders past 45 deg would be pulled onto the other pair, 90 deg off.
-  state_.axis_pairs.push_back(!pairs[1].level || (pairs[0].level && pairs[0].dot >= pairs[1].dot) ? 0 : 1);
+  // The walk's pair, from how the phone is tilted, not from the estimates (on real walks they
+  // stray past 45 deg for long stretches): a phone looked at while walking has its screen
+  // turned toward the face, so its far edge, the one ahead, is the uphill one. The uphill
+  // direction in the screen plane is gravity's "up" there; its larger component names the pair.
+  // Held flatter than palm_min_tilt_deg the tilt says nothing: portrait.
+  const Vec3 uphill(gravity_dir.x(), gravity_dir.y(), 0.0);
+  const bool tilted = uphill.norm() > std::sin(ls.palm_min_tilt_deg * kPi / 180.0);
+  state_.axis_pairs.push_back(tilted && pairs[1].level && std::abs(uphill.x()) > std::abs(uphill.y()) ? 1 : 0);
   int landscape = 0;
   for (const int v : state_.axis_pairs) landscape += v;
-  // What the estimates cannot resolve: an error of the vertical turns them by up to
-  // palm_axis_tilt_deg x their sensitivity to it (docs/accuracy.md, "ms-ilc palm").
-  // (A non-finite or negative palm_axis_tilt_deg counts as 0: the evidence test alone.)
-  const double tilt_deg = std::isfinite(ls.palm_axis_tilt_deg) ? std::max(ls.palm_axis_tilt_deg, 0.0) : 0.0;
-  const double blur_deg = tilt_deg * median_of(state_.tilt_sensitivities);
-  const bool unresolved = blur_deg >= ls.palm_axis_gate_deg;
-  // Where the blur spans the gate the estimates cannot tell the pairs apart either (an
-  // estimate 50 deg off +y is nearer +-x): portrait, how a phone is held to walk with it.
   const bool held_landscape =
-      !pairs[0].level || (!unresolved && pairs[1].level && state_.axis_pairs.full() &&
-                          2 * landscape > static_cast<int>(state_.axis_pairs.size()));
-  const Pair& best = pairs[held_landscape ? 1 : 0];
-  if (ls.palm_axis_hold_deg < ls.palm_axis_gate_deg) {
-    state_.axis_offsets_y.push_back(pairs[0].off_deg);
-    state_.axis_offsets_x.push_back(pairs[1].off_deg);
-    // An offset within the blur is no evidence of a phone held off square; where the blur
-    // spans the gate, no evidence can come.
-    if (!unresolved) {
-      // Until the ring is full the evidence is too little (and the walk's first estimates are
-      // still converging: waiting for half of it let a phone held 15 deg off through).
-      const RingBuffer<double>& offsets = held_landscape ? state_.axis_offsets_x : state_.axis_offsets_y;
-      if (!offsets.full()) return axis;
-      if (std::abs(median_of(offsets)) > std::max(ls.palm_axis_hold_deg, blur_deg)) return axis;
-    }
-  }
-  // Beyond the gate an estimate is not taken for the axis's, unless the blur spans the gate
-  // too: then an estimate 40-60 deg off is what a square phone's estimates look like, and the
-  // walk's pair axis on the estimate's side takes it (docs/accuracy.md, "ms-ilc palm").
-  if (!unresolved && best.dot < std::cos(ls.palm_axis_gate_deg * kPi / 180.0)) return axis;
+      !pairs[0].level || (pairs[1].level && 2 * landscape > static_cast<int>(state_.axis_pairs.size()));
+  Pair best = pairs[held_landscape ? 1 : 0];
+  // Ahead: the pair's uphill end (portrait and flat: +y, the top edge). The output goes against
+  // it only after palm_reverse_steps estimates in a row do (a walker stepping backward while
+  // looking at the phone); fewer are the estimate's own sign errors.
+  const Vec3 ahead_device = held_landscape ? Vec3(uphill.x() >= 0.0 ? 1.0 : -1.0, 0.0, 0.0)
+                            : Vec3(0.0, tilted && uphill.y() < 0.0 ? -1.0 : 1.0, 0.0);
+  const bool against = best.axis.dot(ahead_device) < 0.0;
+  state_.palm_against = against ? state_.palm_against + 1 : 0;
+  if (against && state_.palm_against < ls.palm_reverse_steps) best.axis = -best.axis;
   const double w = ls.palm_axis_prior;
   const Vec3 m = (1.0 - w) * axis + w * best.axis;
-  return m.norm() > 1e-9 ? Vec3(m.normalized()) : axis;
+  const Vec3 out = m.norm() > 1e-9 ? Vec3(m.normalized()) : axis;
+  // Off the phone's own axis: landscape or pointed against the walk (more than 45 deg from +y).
+  Vec3 y = Vec3::UnitY() - Vec3::UnitY().dot(gravity_dir) * gravity_dir;
+  if (y.norm() < 0.3 || y.normalized().dot(out) < std::cos(45.0 * kPi / 180.0)) flags |= kStepOffPhoneAxis;
+  return out;
 }
 
 // A stride whose forward signal is a small fraction of the walk's recent median (same

@@ -101,34 +101,31 @@ struct LocalDirectionSettings {
   /// same state, so a horizontal mean is the attitude filter's tilt error (docs/accuracy.md,
   /// "Stride re-levelling").
   bool relevel_stride = true;
-  /// 0..1, pull of a palm estimate toward the walk's levelled screen axis (+-y portrait, +-x
-  /// landscape): a phone held in the palm is looked at, and then mostly held square to the walk.
-  /// 1 = take the axis, 0 = no prior. Applies only where the walk's own estimates say the phone
-  /// is held square (palm_axis_hold_deg); the sign stays the estimate's (docs/accuracy.md, "Palm
-  /// screen-axis prior").
+  /// 0..1, pull of a palm estimate onto the phone's own levelled axis, the walk's screen pair
+  /// (+-y portrait, +-x landscape): a phone held in front is looked at, so it points where its
+  /// holder walks. 1 = the axis, 0 = the estimate. The pair comes from the phone's tilt
+  /// (palm_min_tilt_deg), the sign from the edge ahead and the estimates (palm_reverse_steps);
+  /// kStepOffPhoneAxis when the output is not near +y (docs/research/local-direction.md, "Palm:
+  /// the phone's own axis").
   double palm_axis_prior = 1.0;
-  /// deg, beyond this from the walk's screen axis: no pull (unless palm_axis_tilt_deg x the
-  /// sensitivity spans it: then the estimates cannot resolve even this).
-  double palm_axis_gate_deg = 40.0;
   /// s: in the palm the output is the phone's own direction of travel, which in a turn leads the
   /// filtered estimate toward the turn by atan(palm_turn_lead x yaw rate): the phone is held r
   /// ahead of the body's vertical axis, palm_turn_lead = r / walking speed. 0 = the estimate as
   /// filtered (docs/accuracy.md, "Turn lead in the palm").
   double palm_turn_lead = 0.5;
-  /// deg: the pull applies only while the median signed angle of the last palm_axis_hold_steps
-  /// palm estimates (before the pull) from the walk's screen axis is within this, so a phone held
-  /// further off square keeps its own estimate; >= palm_axis_gate_deg: no such test.
-  double palm_axis_hold_deg = 10.0;
-  /// steps (1..256) of that median; the pull waits until all of them are in.
+  /// steps (1..256): the palm prior's pair is the majority of the last this many steps' tilt.
   int palm_axis_hold_steps = 40;
-  /// deg, error of the levelled frame's vertical that the palm's rule cannot see (an
-  /// accelerometer bias, a hand that rocks with the bounce): it turns the estimate by up to this
-  /// x the rule's tilt sensitivity (StepDirection::tilt_sensitivity, median of the last
-  /// palm_axis_hold_steps). The walk's offset from the axis then says "held off square" only
-  /// beyond max(palm_axis_hold_deg, this x sensitivity); where this x sensitivity reaches
-  /// palm_axis_gate_deg the pull applies at once, with no gate, to the portrait axis.
-  /// 0 = the evidence test alone (docs/accuracy.md, "ms-ilc palm").
+  /// deg: not used by the palm prior any more (its evidence test is gone: on real held-in-front
+  /// walks the estimates' offset from the axis was no evidence); kept for the C API's layout.
   double palm_axis_tilt_deg = 15.0;
+  /// deg: tilted less than this from flat, a phone held in front says nothing by its tilt about
+  /// which edge is ahead: an accelerometer bias of 1 m/s^2 tilts it 6 deg, and phones carried
+  /// flat sit within 5 deg. Beyond it, the screen is turned toward the face, so the raised edge
+  /// is ahead (landscape, or portrait upside down). Flatter: portrait, the top edge ahead.
+  double palm_min_tilt_deg = 20.0;
+  /// estimates in a row against the phone's edge ahead before the palm's output goes against it
+  /// too (a walker stepping backward); fewer are sign errors of the estimate. ~5 s of walking.
+  int palm_reverse_steps = 10;
   /// 1, 1-sigma of an estimate = sigma_per_spread x the median angle (deg) of the filtered steps
   /// from it, at least sigma_floor_deg (StepEvent::local_sigma_deg; docs/global.md, "Honest
   /// sigma").

@@ -52,11 +52,7 @@ class StrideDirectionFilter {
   struct WalkState {
     explicit WalkState(const LocalDirectionSettings& s);
     RingBuffer<DoneStep> done;  // the last kMaxHistorySteps steps' raw directions
-    // deg, palm estimates' signed angles from the levelled +-y and +-x axes; which pair was
-    // nearer (0: y)
-    RingBuffer<double> axis_offsets_y, axis_offsets_x;
-    RingBuffer<int> axis_pairs;
-    RingBuffer<double> tilt_sensitivities;  // rad/rad, the last palm steps' (StepDirection)
+    RingBuffer<int> axis_pairs;  // palm: which screen pair each step's tilt named (0: y, 1: x)
     // The last strength_steps steps' StepDirection::strength (their rule's units) and their
     // placement: the walk's typical forward signal (min_relative_strength).
     RingBuffer<double> strengths;
@@ -64,6 +60,7 @@ class StrideDirectionFilter {
     double yaw_rate = 0.0;  // rad/s, of the last complete stride (counter-clockwise from above)
     std::optional<Vec3> previous_world;  // last raw direction, levelled frame (paper method)
     int estimates = 0;                   // valid steps so far
+    int palm_against = 0;  // palm: consecutive estimates against the phone's top edge
   };
 
   bool turning(double yaw_rate);
@@ -75,7 +72,7 @@ class StrideDirectionFilter {
   Vec3 filtered_axis(const PlacementRule& rule, const Vec3& up);
   Vec3 signed_by_vote(Vec3 axis) const;
   bool weak_stride(const StepDirection& dir, Placement where);
-  Vec3 apply_axis_prior(const Vec3& axis, const Vec3& gravity_dir);
+  Vec3 apply_axis_prior(const Vec3& axis, const Vec3& gravity_dir, std::uint32_t& flags);
   Vec3 apply_turn_lead(const Vec3& axis, const Vec3& gravity_dir) const;
   double local_sigma(const Vec3& axis, const PlacementRule& rule);
   double median_of(const RingBuffer<double>& values);
