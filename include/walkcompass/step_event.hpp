@@ -24,7 +24,10 @@ enum StepFlags : std::uint32_t {
   /// the stride's forward signal is weak against the walk's (LocalDirectionSettings::
   /// min_relative_strength): not used in the median, no sign vote
   kStepWeak = 1u << 7,
-  // 1u << 8: the palm's (held off the phone's own axis)
+  /// held in front, the output is not the phone's levelled +y (portrait) axis: its tilt puts
+  /// it landscape, or the walker goes against its top edge
+  /// (LocalDirectionSettings::palm_axis_prior)
+  kStepOffPhoneAxis = 1u << 8,
   /// the accelerometer clipped at its range, or read beyond a body's acceleration (those samples
   /// replaced by the last plausible one), within the stride (docs/bad-input.md, "Sensor health")
   kStepSaturated = 1u << 9,
