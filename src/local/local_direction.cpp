@@ -9,6 +9,8 @@
 namespace walkcompass {
 namespace {
 
+constexpr double kPi = 3.14159265358979323846;
+
 // Sample weights: the time each sample stands for (robust to jitter and uneven rates).
 double sample_weight(std::span<const LevelledSample> s, std::size_t i) {
   const double prev = i > 0 ? s[i].t - s[i - 1].t : 0.0;
@@ -129,7 +131,12 @@ namespace {
 struct VerticalCovariance {
   Eigen::Vector2d d;      // m^2/s^4, the horizontal acceleration's covariance with the lagged vertical
   double vertical = 0.0;  // m^2/s^4, the vertical's own covariance with itself lagged (the same lag)
+  // m^2/s^4, the stride-frequency part of d (kStrideHarmonic only): both signals projected on
+  // the stride's first harmonic (one cycle over phase [-1, 1)), the step-frequency and higher
+  // parts left out.
+  Eigen::Vector2d stride_part = Eigen::Vector2d::Zero();
 };
+template <bool kStrideHarmonic = false>
 std::optional<VerticalCovariance> vertical_covariance(const StepWindow& w, double lag) {
   // Covariance (means removed) over exactly one stride of base samples, phase [-1, 1): the
   // lagged vertical samples may lie outside it, so the window carries margins (StepWindow).
@@ -138,6 +145,9 @@ std::optional<VerticalCovariance> vertical_covariance(const StepWindow& w, doubl
   const double shift = lag * w.period;
   Eigen::Vector2d sum_hu = Eigen::Vector2d::Zero(), sum_h = Eigen::Vector2d::Zero();
   double sum_u = 0.0, sum_vu = 0.0, sum_v = 0.0, total = 0.0;
+  // Stride harmonic: sum w x cos(pi phase), sum w x sin(pi phase), and of the basis alone.
+  Eigen::Vector2d h_cos = Eigen::Vector2d::Zero(), h_sin = Eigen::Vector2d::Zero();
+  double u_cos = 0.0, u_sin = 0.0, b_cos = 0.0, b_sin = 0.0;
   std::size_t j = 0;
   for (std::size_t i = 0; i < smp.size(); ++i) {
     const double phase = (smp[i].t - w.t) / w.period;
@@ -158,12 +168,30 @@ std::optional<VerticalCovariance> vertical_covariance(const StepWindow& w, doubl
     sum_vu += dw * here.z() * up;
     sum_v += dw * here.z();
     total += dw;
+    if constexpr (kStrideHarmonic) {
+      const double c = std::cos(kPi * phase), s = std::sin(kPi * phase);
+      h_cos += dw * c * h;
+      h_sin += dw * s * h;
+      u_cos += dw * c * up;
+      u_sin += dw * s * up;
+      b_cos += dw * c;
+      b_sin += dw * s;
+    }
   }
   if (total <= 0.0) return std::nullopt;
   VerticalCovariance c;
   c.d = sum_hu / total - (sum_h / total) * (sum_u / total);
   c.vertical = sum_vu / total - (sum_v / total) * (sum_u / total);
   if (c.d.norm() <= 0.0) return std::nullopt;
+  if constexpr (kStrideHarmonic) {
+    // Means removed; the product of two first-harmonic parts averages to (cos cos + sin sin) / 2
+    // of their amplitudes, each amplitude 2 x the mean of x times the basis.
+    const Eigen::Vector2d hm = sum_h / total;
+    const double um = sum_u / total;
+    const Eigen::Vector2d hc = 2.0 * (h_cos - b_cos * hm) / total, hs = 2.0 * (h_sin - b_sin * hm) / total;
+    const double uc = 2.0 * (u_cos - b_cos * um) / total, us = 2.0 * (u_sin - b_sin * um) / total;
+    c.stride_part = 0.5 * (uc * hc + us * hs);
+  }
   return c;
 }
 
@@ -184,12 +212,13 @@ std::optional<StepDirection> covariance_step_direction(const StepWindow& w, doub
   return out;
 }
 
-std::optional<StepDirection> axis_sign_step_direction(const StepWindow& w, double lag) {
+std::optional<StepDirection> axis_sign_step_direction(const StepWindow& w, double lag,
+                                                      bool stride_harmonic) {
   auto axis = principal_axis(w);
-  const auto cov = vertical_covariance(w, lag);
+  const auto cov = stride_harmonic ? vertical_covariance<true>(w, lag) : vertical_covariance(w, lag);
   if (!axis || !cov) return std::nullopt;
   StepDirection out;
-  const double c = cov->d.dot(axis->head<2>());
+  const double c = (stride_harmonic ? cov->stride_part : cov->d).dot(axis->head<2>());
   out.world = c >= 0.0 ? *axis : -*axis;
   out.strength = std::abs(c);
   return out;
@@ -260,7 +289,7 @@ std::optional<StepDirection> hwa_rule_step_direction(const StepWindow& w, Placem
     case StepRule::vertical_covariance:
       return covariance_step_direction(w, rule.lag);
     case StepRule::axis_sign:
-      return axis_sign_step_direction(w, rule.lag);
+      return axis_sign_step_direction(w, rule.lag, rule.stride_harmonic);
     case StepRule::best_of_pocket_templates: {
       // Front or back pocket: the profile that explains more of the forward signal.
       const auto [front, back] = hwa_step_directions<2>(

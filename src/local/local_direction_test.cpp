@@ -274,6 +274,31 @@ TEST(AxisSignStepDirection, SignFollowsTheCovarianceNotTheAxisSolver) {
   EXPECT_LT(angle_deg(d->world, -walk.forward), 1e-6);
 }
 
+// A vigorous swing: the arm pendulum's own centripetal acceleration puts a large step-periodic
+// part into the forward signal that co-varies with the vertical the WRONG way, while at the
+// stride frequency the hand is higher when it is in front (the right way, but smaller).
+struct VigorousSwing {
+  Vec3 forward = horizontal(-40.0);
+  double lag = -0.1;
+  Vec3 operator()(double p) const {
+    return (4.0 * std::sin(kPi * p) - 1.5 * CovWalk::v(p + lag)) * forward +
+           (CovWalk::v(p) + 0.3 * std::sin(kPi * (p + lag))) * Vec3::UnitZ();
+  }
+};
+
+TEST(AxisSignStepDirection, StrideHarmonicSignIgnoresTheStepFrequencyPart) {
+  const VigorousSwing walk;
+  const Window win(walk, -kPerStep - 8, kPerStep);
+  const auto whole = axis_sign_step_direction(win.w, walk.lag, false);
+  const auto stride = axis_sign_step_direction(win.w, walk.lag, true);
+  ASSERT_TRUE(whole && stride);
+  EXPECT_LT(angle_deg(whole->world, -walk.forward), 1e-6);  // the whole covariance: reversed
+  EXPECT_LT(angle_deg(stride->world, walk.forward), 1e-6);  // its stride-frequency part: right
+  // The stride part: 4 x 0.3 / 2 x cos(2 pi lag) (the vertical is read lag later, its own
+  // stride part lags by lag more).
+  EXPECT_NEAR(stride->strength, 0.6 * std::cos(kPi * 2.0 * walk.lag), 0.02);
+}
+
 TEST(PrincipalAxis, PureOscillationAlongAKnownAxis) {
   const Vec3 axis = horizontal(-33.0);
   const Vec3 lateral = Vec3::UnitZ().cross(axis);

@@ -36,7 +36,8 @@ StrideDirectionFilter::WalkState::WalkState(const LocalDirectionSettings& s)
       axis_offsets_x(axis_offsets_y.capacity()),
       axis_pairs(axis_offsets_y.capacity()),
       tilt_sensitivities(axis_offsets_y.capacity()),
-      strengths(steps_capacity(s.strength_steps)) {}
+      strengths(steps_capacity(s.strength_steps)),
+      swing_sign(s.swing_sign) {}
 
 StrideDirectionFilter::StrideDirectionFilter(const LocalDirectionSettings& settings)
     : s_(settings), fresh_(settings), state_(settings) {
@@ -61,11 +62,15 @@ StrideEstimate StrideDirectionFilter::update(const StepWindow& w, Placement plac
     dir = step_direction(w, placement);
   screen(dir, rule, placement, out.flags);
   remember(dir, w, placement);
+  // The swinging hand's sign evidence, per walk (the swing's strides only; a stride the
+  // classifier calls otherwise does not move the phone in the hand, so it does not reset it).
+  if (placement == Placement::swing && state_.done.back().valid)
+    state_.swing_sign.add(state_.done.back().local);
   if (!gather(rule, w.index)) {
     out.flags |= kStepWarmingUp;
     return out;
   }
-  Vec3 axis = signed_by_vote(filtered_axis(rule, up));
+  Vec3 axis = signed_by_vote(filtered_axis(rule, up), placement);
   // The palm's screen-axis prior and turn lead are ours, not the paper's: its rules as written
   // (LdeMethod::paper) go without them.
   if (placement == Placement::palm && s_.method != LdeMethod::paper) {
@@ -173,7 +178,10 @@ Vec3 StrideDirectionFilter::filtered_axis(const PlacementRule& rule, const Vec3&
 // The sign: majority of the last sign_steps valid steps of either leg (device frames differ
 // between the legs by the limb's rotation, far less than 90 deg), so that a real reversal
 // (walking backward) is followed within three steps while up to two flips in a row are voted out.
-Vec3 StrideDirectionFilter::signed_by_vote(Vec3 axis) const {
+// In the swinging hand: the walk's evidence instead (SwingSign), unless its memory is 0.
+Vec3 StrideDirectionFilter::signed_by_vote(Vec3 axis, Placement placement) const {
+  if (placement == Placement::swing && s_.swing_sign.memory_steps > 0.0)
+    return state_.swing_sign.orient(axis);
   int vote = 0, voters = 0;
   for (auto it = state_.done.rbegin(); it != state_.done.rend() && voters < s_.sign_steps; ++it) {
     if (!it->valid) continue;

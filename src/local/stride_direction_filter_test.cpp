@@ -1,5 +1,6 @@
 // Unit tests of the stride-level filter on synthetic strides whose forward direction is known:
-// warm-up, the sign vote, the quality checks (turning, incomplete) and the reset.
+// warm-up, the sign vote, the quality checks (turning, incomplete) and the reset; the swinging
+// hand's per-walk sign, also on a simulated walk.
 #include "walkcompass/local/stride_direction_filter.hpp"
 
 #include <gtest/gtest.h>
@@ -8,6 +9,9 @@
 #include <numbers>
 #include <vector>
 
+#include "walkcompass/estimator.hpp"
+#include "walkcompass/eval/metrics.hpp"
+#include "walkcompass/sim/simulator.hpp"
 #include "walkcompass/step_event.hpp"
 
 #include "local/synthetic_stride.hpp"
@@ -39,9 +43,9 @@ struct Stride {
 };
 
 StrideEstimate feed(StrideDirectionFilter& f, const Vec3& forward, std::uint64_t index,
-                    std::optional<double> yaw_rate = 0.0) {
+                    std::optional<double> yaw_rate = 0.0, Placement where = Placement::ear) {
   const Stride s(forward, index);
-  return f.update(s.w, Placement::ear, yaw_rate);
+  return f.update(s.w, where, yaw_rate);
 }
 
 TEST(StrideDirectionFilter, WarmsUpThenFollowsTheWalk) {
@@ -100,6 +104,47 @@ TEST(StrideDirectionFilter, ResetForgetsTheWalk) {
   const auto next = feed(f, horizontal(90.0), 1);
   ASSERT_TRUE(next.local);
   EXPECT_LT(angle_deg(*next.local, horizontal(90.0)), 1e-6);
+}
+
+// A vigorous straight-armed swing (a walker of the simulated population's range): the arm
+// pendulum's own centripetal acceleration, step-periodic, co-varies with the vertical the wrong
+// way and outweighs the stride-frequency part. The whole covariance signs nearly every step
+// backward; its stride-frequency part (PlacementRule::stride_harmonic) with the per-walk
+// decision signs them right.
+double swing_flip_share(const LocalDirectionSettings& local) {
+  sim::SimSettings s;
+  s.seed = 99;
+  s.placement = Placement::swing;
+  s.cadence_steps_per_s = 1.5;
+  s.step_length_m = 0.6;
+  s.arm_swing_deg = 28.0;
+  s.elbow_flexion_deg = 3.0;
+  s.phone_roll_deg = 180.0;  // screen toward the thigh
+  s.duration_s = 30.0;
+  const Trace trace = sim::simulate(s);
+  EstimatorSettings es;
+  es.placement.forced = Placement::swing;
+  es.local = local;
+  int n = 0, flips = 0;
+  for (const auto& e : run_estimator(trace, es)) {
+    if (!e.local) continue;
+    const auto truth = eval::truth_at(trace.truth, e.t);
+    if (!truth || !truth->valid || !truth->local) continue;
+    ++n;
+    flips += eval::horizontal_angle_deg(*e.local, *truth->local, e.gravity_dir) > 90.0;
+  }
+  EXPECT_GT(n, 30);
+  return n > 0 ? static_cast<double>(flips) / n : 1.0;
+}
+
+TEST(StrideDirectionFilter, VigorousSwingSignedByTheStrideHarmonic) {
+  LocalDirectionSettings old_rule;
+  old_rule.swing.stride_harmonic = false;
+  old_rule.swing_sign.memory_steps = 0.0;
+  EXPECT_GT(swing_flip_share(old_rule), 0.5);  // the rule this replaces: mostly backward
+  LocalDirectionSettings stride_part;  // off by default: docs/research/local-direction.md
+  stride_part.swing.stride_harmonic = true;
+  EXPECT_LT(swing_flip_share(stride_part), 0.03);
 }
 
 }  // namespace

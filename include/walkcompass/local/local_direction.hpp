@@ -15,6 +15,7 @@
 
 #include "walkcompass/local/forward_template.hpp"
 #include "walkcompass/local/step_window.hpp"
+#include "walkcompass/local/swing_sign.hpp"
 #include "walkcompass/types.hpp"
 
 namespace walkcompass {
@@ -61,6 +62,12 @@ struct PlacementRule {
   /// 1, the 1-sigma's factor on the spread of the filtered steps for this placement;
   /// 0: LocalDirectionSettings::sigma_per_spread.
   double sigma_per_spread = 0.0;
+  /// axis_sign only: sign by the stride-frequency part of the vertical covariance ("the hand is
+  /// higher when it is in front of the body"), leaving out its step-frequency part, which in the
+  /// swinging hand is the arm pendulum's own centripetal acceleration, whose horizontal share
+  /// points the wrong way and grows with the swing (docs/research/local-direction.md, "Swing
+  /// sign").
+  bool stride_harmonic = false;
 };
 
 /// Local walking direction (paper section 4.2). Every value, whether physical or fitted, and
@@ -94,6 +101,11 @@ struct LocalDirectionSettings {
   /// steps (either leg) whose majority sets the sign (odd): 5 follows walking backward within 3
   /// steps (docs/accuracy.md, "Sign vote").
   int sign_steps = 5;
+  /// In the swinging hand the sign is one decision per walk (per grip) instead, from the
+  /// evidence of every stride summed in the device frame: the arm swings about an axis fixed in
+  /// the phone while the grip holds, each stride's sign evidence is weak
+  /// (docs/research/local-direction.md, "Swing sign").
+  SwingSignSettings swing_sign{};
   /// rad/s: a stride turning faster than this about the vertical gives no estimate of its own
   /// (its output is the median of the previous ones); 45 deg/s, the corpus' validity rule.
   double max_turn_rate = 0.785;
@@ -171,9 +183,11 @@ struct StepDirection {
                                                                      double lag);
 
 /// Axis-and-sign rule (swing): the principal horizontal axis of the stride, oriented by the sign
-/// of the vertical covariance at `lag`.
+/// of the vertical covariance at `lag`; with `stride_harmonic`, of its stride-frequency part only
+/// (PlacementRule::stride_harmonic).
 [[nodiscard]] std::optional<StepDirection> axis_sign_step_direction(const StepWindow& w,
-                                                                    double lag);
+                                                                    double lag,
+                                                                    bool stride_harmonic = false);
 
 /// The paper's rule. `previous` (levelled frame) orients the principal axis; may be empty.
 [[nodiscard]] std::optional<StepDirection> paper_step_direction(

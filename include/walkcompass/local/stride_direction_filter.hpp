@@ -12,6 +12,7 @@
 
 #include "walkcompass/local/local_direction.hpp"
 #include "walkcompass/local/step_window.hpp"
+#include "walkcompass/local/swing_sign.hpp"
 #include "walkcompass/ring_buffer.hpp"
 #include "walkcompass/types.hpp"
 
@@ -64,6 +65,7 @@ class StrideDirectionFilter {
     double yaw_rate = 0.0;  // rad/s, of the last complete stride (counter-clockwise from above)
     std::optional<Vec3> previous_world;  // last raw direction, levelled frame (paper method)
     int estimates = 0;                   // valid steps so far
+    SwingSign swing_sign;                // the swinging hand's per-walk sign evidence
   };
 
   bool turning(double yaw_rate);
@@ -73,7 +75,7 @@ class StrideDirectionFilter {
   void remember(const std::optional<StepDirection>& dir, const StepWindow& w, Placement placement);
   bool gather(const PlacementRule& rule, std::uint64_t index);
   Vec3 filtered_axis(const PlacementRule& rule, const Vec3& up);
-  Vec3 signed_by_vote(Vec3 axis) const;
+  Vec3 signed_by_vote(Vec3 axis, Placement placement) const;
   bool weak_stride(const StepDirection& dir, Placement where);
   Vec3 apply_axis_prior(const Vec3& axis, const Vec3& gravity_dir);
   Vec3 apply_turn_lead(const Vec3& axis, const Vec3& gravity_dir) const;
