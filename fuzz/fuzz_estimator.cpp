@@ -89,7 +89,6 @@ void settings_from(Bytes& in, wc_settings& c) {
   c.north_source = (a / 10) % 6;  // every wc_north_source
   c.palm_complementary_north = (b >> 7) & 1;
   c.palm_turn_lead_s = (a & 0x20) ? 0.0 : 0.5;
-  c.palm_axis_tilt_deg = (a & 0x40) ? 0.0 : 45.0 * (((a ^ b) & 0x0f) / 15.0);  // 0..45 deg
   c.north_spread_scale_ut = (b & 0x40) ? 0.0 : 8.0;  // µT: readings alike, or the default
   if ((a & 0x80) == 0) return;  // defaults, apart from placement and method
   const double history[] = {5.0, 0.05, 0.5, 10.0};

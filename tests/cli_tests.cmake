@@ -130,7 +130,6 @@ endfunction()
 # with the setting, the value and the range; the help shows the same range.
 wc_stderr_cases(range no_fixture
   "palm_turn_lead|run ${SAMPLE} --palm-turn-lead 5|--palm-turn-lead: local.palm_turn_lead = 5: allowed \\[0, 2\\] s.*exit=2"
-  "palm_axis_tilt|run ${SAMPLE} --palm-axis-tilt -1|--palm-axis-tilt: local.palm_axis_tilt_deg = -1: allowed \\[0, 45\\] deg.*exit=2"
   "north_spread|run ${SAMPLE} --north-spread 150|--north-spread: global.robust.spread_scale_ut = 150: allowed \\[0, 100\\] uT.*exit=2"
   "lat|batch ${SAMPLE} -o ${CMAKE_CURRENT_BINARY_DIR}/range_lat --lat 95 --lon 0|--lat: site.lat_deg = 95: allowed \\[-90, 90\\] deg.*exit=2"
   "date|eval ${SAMPLE} --date 1850.5|--date: site.date_year = 1850.5: allowed \\[1900, 2100\\] decimal year.*exit=2"

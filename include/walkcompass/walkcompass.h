@@ -144,12 +144,6 @@ typedef struct wc_settings {
    * (it was the better there on every set of real walks); 0: the robust fit for every step.
    * Since WC_API_VERSION 3. */
   int32_t palm_complementary_north;
-  /** deg, 0..45: error of the vertical that the palm's direction rule cannot see (an
-   * accelerometer bias, a hand that rocks with the bounce). Where the phone bounces with the
-   * body an offset of the estimates from the screen axis within this x the rule's sensitivity to
-   * it is no evidence of a phone held off square, and the screen-axis prior takes the axis (15;
-   * 0 = the walk's evidence test alone). Since WC_API_VERSION 4. */
-  double palm_axis_tilt_deg;
   /** µT, 0..100: with WC_NORTH_ROBUST, a 1 s compass reading counts by 1 / (1 + (spread /
    * this)^2), spread = the RMS change of the levelled field within it (walking past steel
    * changes the field within the second; a clean field is steady) (8; 0 = every reading alike,

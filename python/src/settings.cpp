@@ -75,9 +75,6 @@ const std::vector<std::pair<std::string, Setter>>& setters() {
       {"palm_axis_prior", [](RunOptions& o, const std::string& n, const SettingValue& v) {
          o.palm_axis_prior = number_in(n, v, "local.palm_axis_prior");
        }},
-      {"palm_axis_tilt", [](RunOptions& o, const std::string& n, const SettingValue& v) {
-         o.palm_axis_tilt_deg = number_in(n, v, "local.palm_axis_tilt_deg");
-       }},
       {"palm_turn_lead", [](RunOptions& o, const std::string& n, const SettingValue& v) {
          o.palm_turn_lead = number_in(n, v, "local.palm_turn_lead");
        }},
@@ -172,7 +169,6 @@ EstimatorSettings make_settings(const RunOptions& o, const TraceMeta& meta) {
     s.placement.forced = placement_from_string(o.placement);
   s.local.palm_axis_prior = o.palm_axis_prior;
   s.local.palm_turn_lead = o.palm_turn_lead;
-  s.local.palm_axis_tilt_deg = o.palm_axis_tilt_deg;
   if (o.anchor != "auto") {
     s.steps.force_anchor = true;
     s.steps.sum_of_axes = o.anchor == "sum";

@@ -42,7 +42,6 @@ struct RunOptions {
   std::string anchor = "auto";
   double palm_axis_prior = LocalDirectionSettings{}.palm_axis_prior;
   double palm_turn_lead = LocalDirectionSettings{}.palm_turn_lead;         // s
-  double palm_axis_tilt_deg = LocalDirectionSettings{}.palm_axis_tilt_deg;  // deg
   std::string north = "robust";
   bool smooth = false;                   ///< offline: north smoothed forward and backward
   double imt_clean_field_ut = 2.0;       ///< µT

@@ -59,7 +59,6 @@ constexpr FieldName kFields[] = {
     {"local.warmup_steps", "warmup_steps"},
     {"placement.min_confidence", "placement_min_confidence"},
     {"local.palm_turn_lead", "palm_turn_lead_s"},
-    {"local.palm_axis_tilt_deg", "palm_axis_tilt_deg"},
     {"global.robust.spread_scale_ut", "north_spread_scale_ut"},
     {"site.lat_deg", "site_lat_deg"},
     {"site.lon_deg", "site_lon_deg"},
@@ -115,7 +114,6 @@ bool to_estimator_settings(const wc_settings& c, EstimatorSettings& s, std::stri
   s.local.warmup_steps = c.warmup_steps;
   s.placement.min_confidence = c.placement_min_confidence;
   s.local.palm_turn_lead = c.palm_turn_lead_s;
-  s.local.palm_axis_tilt_deg = c.palm_axis_tilt_deg;
   s.global.palm_complementary = c.palm_complementary_north == 1;
   s.global.robust.spread_scale_ut = c.north_spread_scale_ut;
   std::vector<SettingError> errors = validate(s);

@@ -31,14 +31,12 @@ TEST(CapiSettings, EveryFieldIsMapped) {
   c.placement_min_confidence = 0.8;
   c.palm_turn_lead_s = 0.0;
   c.palm_complementary_north = 0;
-  c.palm_axis_tilt_deg = 4.0;
   c.north_spread_scale_ut = 0.0;
   EstimatorSettings s;
   std::string why;
   ASSERT_TRUE(to_estimator_settings(c, s, why)) << why;
   EXPECT_EQ(s.local.palm_turn_lead, 0.0);
   EXPECT_FALSE(s.global.palm_complementary);
-  EXPECT_EQ(s.local.palm_axis_tilt_deg, 4.0);
   EXPECT_EQ(s.global.robust.spread_scale_ut, 0.0);
   EXPECT_EQ(s.placement.forced, Placement::swing);
   EXPECT_EQ(s.local.method, LdeMethod::paper);
@@ -69,7 +67,6 @@ TEST(CapiSettings, DefaultsMapToTheDefaults) {
   EXPECT_EQ(s.global.have_declination, d.global.have_declination);  // magnetic north
   EXPECT_EQ(s.local.palm_turn_lead, d.local.palm_turn_lead);
   EXPECT_EQ(s.global.palm_complementary, d.global.palm_complementary);
-  EXPECT_EQ(s.local.palm_axis_tilt_deg, d.local.palm_axis_tilt_deg);
   EXPECT_EQ(s.global.robust.spread_scale_ut, d.global.robust.spread_scale_ut);
 }
 
@@ -145,12 +142,6 @@ TEST(CapiSettings, ABadFieldIsNamed) {
   c.palm_complementary_north = 2;
   EXPECT_FALSE(to_estimator_settings(c, s, why));
   EXPECT_NE(why.find("settings.palm_complementary_north"), std::string::npos) << why;
-  for (const double bad : {-1.0, 46.0, std::numeric_limits<double>::quiet_NaN()}) {
-    wc_settings_default(&c);
-    c.palm_axis_tilt_deg = bad;
-    EXPECT_FALSE(to_estimator_settings(c, s, why)) << bad;
-    EXPECT_NE(why.find("settings.palm_axis_tilt_deg"), std::string::npos) << why;
-  }
   for (const double bad : {-1.0, 101.0, std::numeric_limits<double>::quiet_NaN()}) {
     wc_settings_default(&c);
     c.north_spread_scale_ut = bad;

@@ -115,7 +115,6 @@ void wc_settings_default(wc_settings* c) {
   c->site_year = 2026.0;
   c->palm_turn_lead_s = s.local.palm_turn_lead;
   c->palm_complementary_north = s.global.palm_complementary ? 1 : 0;
-  c->palm_axis_tilt_deg = s.local.palm_axis_tilt_deg;
   c->north_spread_scale_ut = s.global.robust.spread_scale_ut;
 }
 

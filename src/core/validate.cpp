@@ -82,7 +82,6 @@ const Entry kEntries[] = {
     WC_SETTING(local.palm_axis_prior, closed(0.0, 1.0)),
     WC_SETTING(local.palm_turn_lead, closed(0.0, 2.0, "s")),
     WC_SETTING(local.palm_axis_hold_steps, closed(1.0, kMaxRing, "steps")),
-    WC_SETTING(local.palm_axis_tilt_deg, closed(0.0, 45.0, "deg")),
     WC_SETTING(local.palm_min_tilt_deg, closed(0.0, 90.0, "deg")),
     WC_SETTING(local.palm_reverse_steps, closed(1.0, kMaxSteps, "steps")),
     WC_SETTING(local.sigma_per_spread, closed(0.0, 100.0)),

@@ -21,7 +21,6 @@ struct OptionSetting {
 };
 constexpr OptionSetting kOptionSettings[] = {
     {"--palm-axis-prior", "local.palm_axis_prior"},
-    {"--palm-axis-tilt", "local.palm_axis_tilt_deg"},
     {"--palm-turn-lead", "local.palm_turn_lead"},
     {"--imt-clean-field", "global.imt_clean_field_ut"},
     {"--north-spread", "global.robust.spread_scale_ut"},
@@ -78,13 +77,8 @@ void add_estimator_options(CLI::App& cmd, EstimatorOptions& o) {
       ->check(CLI::IsMember({"auto", "palm", "pocket", "swing", "ear", "meta"}))
       ->capture_default_str();
   cmd.add_option("--palm-axis-prior", o.palm_axis_prior,
-                 "in the palm, pull the direction toward the phone's nearest screen axis\n"
-                 "while the walk shows the phone is held square. 0 = no prior")
-      ->capture_default_str();
-  cmd.add_option("--palm-axis-tilt", o.palm_axis_tilt_deg,
-                 "deg: error of the vertical that the palm's rule cannot see; an offset from the\n"
-                 "screen axis within it is no evidence of a phone held off square. 0 = the\n"
-                 "evidence test alone")
+                 "in the palm, the output is the phone's own axis (portrait, landscape by its\n"
+                 "tilt): a phone held in front points where you walk. 0 = the estimate")
       ->capture_default_str();
   cmd.add_option("--palm-turn-lead", o.palm_turn_lead,
                  "s: in the palm, turn the direction toward a turn by atan(lead x turn rate), the\n"
@@ -177,7 +171,6 @@ EstimatorSettings make_settings(const EstimatorOptions& o, const TraceMeta& meta
     s.placement.forced = placement_from_string(o.placement);
   s.local.palm_axis_prior = o.palm_axis_prior;
   s.local.palm_turn_lead = o.palm_turn_lead;
-  s.local.palm_axis_tilt_deg = o.palm_axis_tilt_deg;
   if (o.anchor != "auto") {
     s.steps.force_anchor = true;
     s.steps.sum_of_axes = o.anchor == "sum";

@@ -19,7 +19,6 @@ struct EstimatorOptions {
   std::string anchor = "auto";
   double palm_axis_prior = LocalDirectionSettings{}.palm_axis_prior;
   double palm_turn_lead = LocalDirectionSettings{}.palm_turn_lead;  // s
-  double palm_axis_tilt_deg = LocalDirectionSettings{}.palm_axis_tilt_deg;  // deg
   std::string north = "robust";
   /// Offline: north smoothed forward and backward over the whole recording (reads it whole).
   bool smooth = false;

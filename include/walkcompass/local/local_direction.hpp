@@ -127,9 +127,6 @@ struct LocalDirectionSettings {
   double palm_turn_lead = 0.5;
   /// steps (1..256): the palm prior's pair is the majority of the last this many steps' tilt.
   int palm_axis_hold_steps = 40;
-  /// deg: not used by the palm prior any more (its evidence test is gone: on real held-in-front
-  /// walks the estimates' offset from the axis was no evidence); kept for the C API's layout.
-  double palm_axis_tilt_deg = 15.0;
   /// deg: tilted less than this from flat, a phone held in front says nothing by its tilt about
   /// which edge is ahead: an accelerometer bias of 1 m/s^2 tilts it 6 deg, and phones carried
   /// flat sit within 5 deg. Beyond it, the screen is turned toward the face, so the raised edge
