@@ -105,6 +105,9 @@ enum {
   WC_FLAG_INCOMPLETE = 1u << 5,      /**< the stride around the strike is incomplete */
   WC_FLAG_STEPS_DISAGREE = 1u << 6,  /**< the stride's two steps point apart: not used */
   WC_FLAG_WEAK = 1u << 7,            /**< the stride's forward signal is weak: not used */
+  /** held in front, the output is not the phone's levelled +y (portrait) axis: its tilt puts it
+   * landscape, or the walker goes against its top edge. Since WC_API_VERSION 6. */
+  WC_FLAG_OFF_PHONE_AXIS = 1u << 8,
   /** the accelerometer clipped at its range or read beyond a body's acceleration within the
    * stride (those samples replaced by the last plausible one; wc_saturated_samples). Since
    * WC_API_VERSION 6. */

@@ -10,6 +10,13 @@
 
 #include "capi/settings.hpp"
 #include "walkcompass/estimator.hpp"
+#include "walkcompass/step_event.hpp"
+
+// The C flags are the C++ StepFlags, bit for bit (events are copied without translation).
+static_assert(std::uint32_t{WC_FLAG_WEAK} == std::uint32_t{walkcompass::kStepWeak});
+static_assert(std::uint32_t{WC_FLAG_OFF_PHONE_AXIS} == std::uint32_t{walkcompass::kStepOffPhoneAxis});
+static_assert(std::uint32_t{WC_FLAG_SATURATED} == std::uint32_t{walkcompass::kStepSaturated});
+static_assert(std::uint32_t{WC_FLAG_LOW_CONFIDENCE} == std::uint32_t{walkcompass::kStepLowConfidence});
 
 struct wc_estimator {
   explicit wc_estimator(const walkcompass::EstimatorSettings& s) : est(s) {}

@@ -20,7 +20,7 @@ void register_run(CLI::App& app) {
       "compass_heading_deg, north_x,_y,_z, north_source, step_period (s), impact (m/s^2), flags,\n"
       "local_sigma_deg (deg). flags: 1 warming up, 2 no gyroscope, 4 gap reset, 16 turning,\n"
       "32 incomplete, 64 steps disagree, 128 weak stride (16, 64, 128: earlier steps' median),\n"
-      "512 accelerometer clipped, 1024 low confidence (sigma above 45 deg).");
+      "256 held in front off the phone's axis, 512 accelerometer clipped, 1024 low confidence (sigma above 45 deg).");
   struct Args {
     std::string trace;
     std::string output = "-";
