@@ -233,7 +233,9 @@ Vec3 StrideDirectionFilter::apply_axis_prior(const Vec3& axis, const Vec3& gravi
   // Held flatter than palm_min_tilt_deg the tilt says nothing: portrait.
   const Vec3 uphill(gravity_dir.x(), gravity_dir.y(), 0.0);
   const bool tilted = uphill.norm() > std::sin(ls.palm_min_tilt_deg * kPi / 180.0);
-  state_.axis_pairs.push_back(tilted && pairs[1].level && std::abs(uphill.x()) > std::abs(uphill.y()) ? 1 : 0);
+  // Landscape only where the uphill edge is clearly a long one (x at least twice y: within
+  // 27 deg of the x axis); a phone rolled toward a corner is read as portrait.
+  state_.axis_pairs.push_back(tilted && pairs[1].level && std::abs(uphill.x()) > 2.0 * std::abs(uphill.y()) ? 1 : 0);
   int landscape = 0;
   for (const int v : state_.axis_pairs) landscape += v;
   const bool held_landscape =
