@@ -50,7 +50,7 @@ void mount(sim::SimSettings& s) {
   if (s.placement == Placement::palm)
     s.phone_pitch_deg = 30.0;
   else
-    mount(s);
+    s.random_orientation = true;
 }
 
 TEST_P(EstimatorSim, ConvergesWithinThreeStepsAfterUTurn) {
