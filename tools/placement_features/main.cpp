@@ -55,26 +55,35 @@ int main(int argc, char** argv) {
   std::uint64_t seed = 1;
   std::string out_path;
   std::vector<std::string> dirs;
-  for (int i = 1; i < argc; ++i) {
-    const std::string a = argv[i];
-    if (a == "--remount" && i + 1 < argc) {
-      remount = std::stoul(argv[++i]);
-    } else if (a == "--remount-seed" && i + 1 < argc) {
-      seed = std::stoull(argv[++i]);
-    } else if (a == "-o" && i + 1 < argc) {
-      out_path = argv[++i];
-    } else {
-      dirs.push_back(a);
+  try {
+    for (int i = 1; i < argc; ++i) {
+      const std::string a = argv[i];
+      if (a == "--remount" && i + 1 < argc) {
+        remount = std::stoul(argv[++i]);
+      } else if (a == "--remount-seed" && i + 1 < argc) {
+        seed = std::stoull(argv[++i]);
+      } else if (a == "-o" && i + 1 < argc) {
+        out_path = argv[++i];
+      } else {
+        dirs.push_back(a);
+      }
     }
+  } catch (const std::exception&) {
+    std::cerr << "walkcompass-placement-features: --remount and --remount-seed take a whole number\n";
+    return 2;
   }
   if (out_path.empty() || dirs.empty()) {
     std::cerr << "usage: walkcompass-placement-features [--remount N] [--remount-seed S] -o out.csv DIR...\n";
     return 2;
   }
-  // The same draws as eval --remount (tools/walkcompass/cmd_eval.cpp).
+  // The same draws as eval --remount.
   const auto any = eval::draw_mounts(remount, seed, eval::MountKind::any);
-  const auto palm = eval::draw_mounts(remount, seed ^ 0x9e3779b97f4a7c15ULL, eval::MountKind::palm);
+  const auto palm = eval::draw_mounts(remount, eval::palm_mount_seed(seed), eval::MountKind::palm);
   std::ofstream out(out_path);
+  if (!out) {
+    std::cerr << "walkcompass-placement-features: " << out_path << ": cannot write\n";
+    return 1;
+  }
   out << "trace,walker,placement,detail,mount,t,decided,up_x,up_y,up_z,gyro_rms,accel_rms,peak,"
          "weight,gyro_vertical_rms,accel_vertical_rms,accel_horizontal_rms,step_swing\n";
   try {

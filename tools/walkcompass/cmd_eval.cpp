@@ -236,7 +236,7 @@ Mounts draw_eval_mounts(const EvalOptions& o) {
   if (o.remount > 0) {
     // Two streams of one seed: the palm's mounts and everyone else's.
     mounts.any = eval::draw_mounts(o.remount, o.remount_seed, eval::MountKind::any);
-    mounts.palm = eval::draw_mounts(o.remount, o.remount_seed ^ 0x9e3779b97f4a7c15ULL,
+    mounts.palm = eval::draw_mounts(o.remount, eval::palm_mount_seed(o.remount_seed),
                                     eval::MountKind::palm);
   }
   return mounts;

@@ -32,6 +32,12 @@ enum class MountKind : std::uint8_t {
 [[nodiscard]] std::vector<Quat> draw_mounts(std::size_t n, std::uint64_t seed, MountKind kind,
                                             double max_tilt_deg = 20.0);
 
+/// The seed of the palm's draw from the seed of a run (`eval --remount-seed`): palm and other
+/// walks draw from separate streams, so that adding one kind does not move the other's mounts.
+[[nodiscard]] constexpr std::uint64_t palm_mount_seed(std::uint64_t seed) noexcept {
+  return seed ^ 0x9e3779b97f4a7c15ULL;
+}
+
 /// The kind of mount that fits a placement: palm for the palm, any rotation for the others.
 [[nodiscard]] MountKind mount_kind_of(Placement placement) noexcept;
 
