@@ -29,11 +29,12 @@ Result run(const Trace& trace, const EstimatorSettings& s) {
   return {eval::median(err), eval::median(from_y)};
 }
 
-Trace palm_walk(double yaw_deg, double duration_s = 40.0) {
+// Held in front at `pitch_deg` (deg; 30: the top edge raised toward the face, as texting).
+Trace palm_walk(double yaw_deg, double duration_s = 40.0, double pitch_deg = 30.0) {
   sim::SimSettings s;
   s.seed = 5;
   s.placement = Placement::palm;
-  s.phone_pitch_deg = 30.0;
+  s.phone_pitch_deg = pitch_deg;
   s.phone_yaw_deg = yaw_deg;
   s.duration_s = duration_s;
   return sim::simulate(s);
@@ -142,6 +143,38 @@ TEST(PalmAxisPrior, ALandscapePhoneHeldFlatIsTakenForPortrait) {
   const Trace trace = landscape_walk(-90.0, 5.0);
   EXPECT_LT(run(trace, palm_settings(0.0)).error_deg, 10.0);
   EXPECT_NEAR(run(trace, palm_settings(1.0)).error_deg, 90.0, 10.0);
+}
+
+// Share of the events with a local direction (after t0, s) more than 90 deg off the truth.
+double flip_share(const Trace& trace, const EstimatorSettings& s, double t0 = 0.0) {
+  int n = 0, flips = 0;
+  for (const auto& e : run_estimator(trace, s)) {
+    if (!e.local || e.t < t0) continue;
+    auto truth = eval::truth_at(trace.truth, e.t);
+    if (!truth || !truth->valid || !truth->local) continue;
+    ++n;
+    flips += eval::horizontal_angle_deg(*e.local, *truth->local, e.gravity_dir) > 90.0;
+  }
+  EXPECT_GT(n, 20);
+  return n > 0 ? static_cast<double>(flips) / n : 1.0;
+}
+
+TEST(PalmEdgeAhead, APhoneTippedForwardStillLeadsWithItsTopEdge) {
+  // Carried flat and tipped forward by 25 deg (the top edge down, the bottom edge raised), as
+  // walkers who are not reading the screen do: the top edge is still the one ahead, from the
+  // first step (the raised edge names the pair only, not the end ahead).
+  const Trace tipped = palm_walk(0.0, 40.0, -25.0);
+  EXPECT_EQ(flip_share(tipped, palm_settings(1.0)), 0.0);
+  EXPECT_LT(run(tipped, palm_settings(1.0)).from_y_deg, 1.0);
+}
+
+TEST(PalmEdgeAhead, APhoneHeldUpsideDownIsFollowedOnTheWalksEvidence) {
+  // Turned 180 deg about the screen normal and held nearly flat: nothing in the tilt says so;
+  // the estimates, summed over the walk, reverse the output within the first seconds and keep
+  // it reversed.
+  const Trace trace = palm_walk(180.0, 40.0, 5.0);
+  EXPECT_EQ(flip_share(trace, palm_settings(1.0), 12.0), 0.0);
+  EXPECT_GT(flip_share(trace, palm_settings(1.0)), 0.0);  // the first steps, before the evidence
 }
 
 TEST(PalmTurnLead, TurnsTheEstimateTowardTheTurnByAtanOfLeadTimesRate) {

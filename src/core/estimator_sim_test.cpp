@@ -95,19 +95,21 @@ TEST_P(EstimatorSim, SignRightWalkingBackward) {
   s.seed = 21;
   s.placement = GetParam();
   mount(s);
-  s.path = sim::parse_path("stand:1,walk:10,back:25", 0.0);
+  const bool palm = GetParam() == Placement::palm;
+  s.path = sim::parse_path(palm ? "stand:1,walk:10,back:40" : "stand:1,walk:10,back:25", 0.0);
   const Trace trace = sim::simulate(s);
   const auto scored = score(trace, GetParam());
-  // In the palm the output goes against the phone's top edge only after palm_reverse_steps
-  // estimates in a row do (~6 s after the change with the vote: sign errors are shorter).
-  const double start = GetParam() == Placement::palm ? 19.0 : 13.0;
+  // In the palm the output goes against the phone's top edge only when the walk's summed
+  // evidence does by palm_reverse_steps steps: after 10 s forward, ~15 s of walking backward
+  // (a run of sign errors is shorter).
+  const double start = palm ? 28.0 : 13.0;
   int back = 0, right = 0;
   for (const auto& sc : scored) {
     if (sc.t < start) continue;  // after the change of direction
     ++back;
     right += sc.error_deg < 90.0;
   }
-  ASSERT_GT(back, GetParam() == Placement::palm ? 25 : 30);
+  ASSERT_GT(back, palm ? 25 : 30);
   EXPECT_GE(static_cast<double>(right) / back, 0.95) << right << " of " << back;
 }
 

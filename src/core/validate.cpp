@@ -84,6 +84,7 @@ const Entry kEntries[] = {
     WC_SETTING(local.palm_axis_hold_steps, closed(1.0, kMaxRing, "steps")),
     WC_SETTING(local.palm_min_tilt_deg, closed(0.0, 90.0, "deg")),
     WC_SETTING(local.palm_reverse_steps, closed(1.0, kMaxSteps, "steps")),
+    WC_SETTING(local.palm_sign_memory_steps, closed(1.0, kMaxSteps, "steps")),
     WC_SETTING(local.sigma_per_spread, closed(0.0, 100.0)),
     WC_SETTING(local.sigma_floor_deg, closed(0.0, 180.0, "deg")),
     WC_SETTING(local.min_relative_strength, closed(0.0, 1.0)),

@@ -241,14 +241,20 @@ Vec3 StrideDirectionFilter::apply_axis_prior(const Vec3& axis, const Vec3& gravi
   const bool held_landscape =
       !pairs[0].level || (pairs[1].level && 2 * landscape > static_cast<int>(state_.axis_pairs.size()));
   Pair best = pairs[held_landscape ? 1 : 0];
-  // Ahead: the pair's uphill end (portrait and flat: +y, the top edge). The output goes against
-  // it only after palm_reverse_steps estimates in a row do (a walker stepping backward while
-  // looking at the phone); fewer are the estimate's own sign errors.
-  const Vec3 ahead_device = held_landscape ? Vec3(uphill.x() >= 0.0 ? 1.0 : -1.0, 0.0, 0.0)
-                            : Vec3(0.0, tilted && uphill.y() < 0.0 ? -1.0 : 1.0, 0.0);
+  // Ahead: portrait, the top edge (+y), whatever the tilt: phones held in front are tipped
+  // either way (looked at, the top edge up; carried flat, often tipped forward by 20 deg and
+  // more); landscape, the uphill end. The output goes against it only when the walk's
+  // estimates do by palm_reverse_steps steps of evidence (each step adds its estimate's
+  // component along the edge ahead, forgotten over palm_sign_memory_steps): a phone held upside
+  // down, or a walker stepping backward; a run of the estimate's own sign errors after a long
+  // walk the right way does not.
+  const Vec3 ahead_device = held_landscape ? Vec3(uphill.x() >= 0.0 ? 1.0 : -1.0, 0.0, 0.0) : Vec3(Vec3::UnitY());
   const bool against = best.axis.dot(ahead_device) < 0.0;
-  state_.palm_against = against ? state_.palm_against + 1 : 0;
-  if (against && state_.palm_against < ls.palm_reverse_steps) best.axis = -best.axis;
+  const Vec3 toward_ahead = against ? Vec3(-best.axis) : best.axis;
+  const double keep = 1.0 - 1.0 / std::max(ls.palm_sign_memory_steps, 1.0);
+  state_.palm_against = keep * state_.palm_against - axis.dot(toward_ahead);
+  const bool reversed = state_.palm_against > static_cast<double>(ls.palm_reverse_steps);
+  if (against != reversed) best.axis = -best.axis;
   const double w = ls.palm_axis_prior;
   const Vec3 m = (1.0 - w) * axis + w * best.axis;
   const Vec3 out = m.norm() > 1e-9 ? Vec3(m.normalized()) : axis;

@@ -132,9 +132,15 @@ struct LocalDirectionSettings {
   /// flat sit within 5 deg. Beyond it, the screen is turned toward the face, so the raised edge
   /// is ahead (landscape, or portrait upside down). Flatter: portrait, the top edge ahead.
   double palm_min_tilt_deg = 20.0;
-  /// estimates in a row against the phone's edge ahead before the palm's output goes against it
-  /// too (a walker stepping backward); fewer are sign errors of the estimate. ~5 s of walking.
+  /// steps of evidence against the phone's edge ahead (the estimates' summed components along
+  /// it, palm_sign_memory_steps) before the palm's output goes against it too (a phone held
+  /// upside down, a walker stepping backward): ~10 steps of a fresh walk all against, ~5 s;
+  /// a shorter run of the estimate's own sign errors after walking the right way is not enough.
   int palm_reverse_steps = 10;
+  /// steps: the memory of the palm's evidence about the edge ahead (an exponential forgetting
+  /// with this time constant): one decision per walk, as the swing's sign (design value, the
+  /// same 40 steps; docs/research/local-direction.md, "Palm: the edge ahead").
+  double palm_sign_memory_steps = 40.0;
   /// 1, 1-sigma of an estimate = sigma_per_spread x the median angle (deg) of the filtered steps
   /// from it, at least sigma_floor_deg (StepEvent::local_sigma_deg; docs/research/north.md, "Honest
   /// sigma").

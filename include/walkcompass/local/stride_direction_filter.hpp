@@ -61,7 +61,7 @@ class StrideDirectionFilter {
     double yaw_rate = 0.0;  // rad/s, of the last complete stride (counter-clockwise from above)
     std::optional<Vec3> previous_world;  // last raw direction, levelled frame (paper method)
     int estimates = 0;                   // valid steps so far
-    int palm_against = 0;  // palm: consecutive estimates against the phone's top edge
+    double palm_against = 0.0;  // palm: the estimates' summed evidence against the edge ahead (steps)
     SwingSign swing_sign;                // the swinging hand's per-walk sign evidence
   };
 
