@@ -137,6 +137,10 @@ if(WALKCOMPASS_BUILD_TOOL)
   add_executable(walkcompass_placement_features tools/placement_features/main.cpp)
   target_link_libraries(walkcompass_placement_features PRIVATE walkcompass::walkcompass)
   target_compile_options(walkcompass_placement_features PRIVATE ${WALKCOMPASS_WARNINGS})
+  # The attitude filter's tilt error against a motion-capture truth (docs/research/north.md).
+  add_executable(walkcompass_tilt_error tools/tilt_error/main.cpp)
+  target_link_libraries(walkcompass_tilt_error PRIVATE walkcompass::walkcompass)
+  target_compile_options(walkcompass_tilt_error PRIVATE ${WALKCOMPASS_WARNINGS})
 endif()
 
 # ---- install / package ----------------------------------------------------------------------

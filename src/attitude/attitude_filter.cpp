@@ -70,6 +70,7 @@ void AttitudeFilter::reset() {
   q_ = Quat::Identity();
   bias_.setZero();
   last_rate_.setZero();
+  rate2_ = 0.0;
   correction_.setZero();
   have_gyro_ = false;
   initialised_ = false;
@@ -85,6 +86,12 @@ void AttitudeFilter::update_gyroscope(double t, const Vec3& rate) {
       // one exponential and one quaternion product per sample pair instead of two.
       const Vec3 w = 0.5 * (rate + last_rate_) - bias_;
       q_ = q_ * exp_rotation(w * dt + correction_);
+      if (s_.bias_rate_scale > 0.0) {
+        // The rate about a horizontal axis only: a turn about the vertical leaves the tilt alone.
+        const double vertical = w.dot(up_in_device());
+        const double tilting2 = w.squaredNorm() - vertical * vertical;
+        rate2_ += std::min(1.0, dt / s_.bias_rate_time) * (tilting2 - rate2_);
+      }
       correction_.setZero();
       // The product of unit quaternions leaves |q| within ~1e-16 of 1, so it is renormalised
       // every few steps only: a Newton step less per sample on the attitude's serial dependency
@@ -141,7 +148,11 @@ Vec3 AttitudeFilter::update_accelerometer(double t, const Vec3& specific_force) 
     correction_ = correction;
   }
   if (have_gyro_) {
-    bias_ -= s_.integral_gain * weighted_error;
+    // Learnt where the phone turns slowly (AttitudeSettings::bias_rate_scale).
+    double ki = s_.integral_gain;
+    if (s_.bias_rate_scale > 0.0)
+      ki /= 1.0 + rate2_ / (s_.bias_rate_scale * s_.bias_rate_scale);
+    bias_ -= ki * weighted_error;
     for (int i = 0; i < 3; ++i) bias_[i] = std::clamp(bias_[i], -s_.max_bias, s_.max_bias);
   }
   return predicted_up;

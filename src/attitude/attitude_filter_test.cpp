@@ -115,6 +115,51 @@ TEST(AttitudeFilter, LearnsAConstantGyroscopeBiasOnAStaticPhone) {
   EXPECT_LT(angle_between(f.up_in_device(), Vec3::UnitZ()), 1.0 * kDeg);
 }
 
+// The bias gate (AttitudeSettings::bias_rate_scale): a turn about the vertical does not slow
+// the bias learning, a fast tilting rotation does.
+TEST(AttitudeFilter, BiasGateIgnoresATurnAboutTheVertical) {
+  // A flat phone turning at 2 rad/s about the vertical, a bias of 0.05 rad/s on its x axis (its
+  // rate about a horizontal axis): gated with a 1 rad/s scale, the filter learns what the
+  // ungated one learns.
+  auto learnt = [](double scale) {
+    AttitudeSettings s;
+    s.bias_rate_scale = scale;
+    AttitudeFilter f(s);
+    for (int k = 0; k <= 6000; ++k) {
+      const double t = 0.01 * k;
+      f.update_gyroscope(t, Vec3(0.05, 0.0, 2.0));
+      f.update_accelerometer(t, Vec3(0.0, 0.0, kG));
+    }
+    return f.gyro_bias();
+  };
+  const Vec3 ungated = learnt(0.0), gated = learnt(1.0);
+  EXPECT_GT(ungated.norm(), 0.005);
+  EXPECT_LT((gated - ungated).norm(), 0.05 * ungated.norm());
+}
+
+TEST(AttitudeFilter, BiasGateSlowsTheLearningWhileThePhoneTiltsFast) {
+  // The phone rolls about its x axis (horizontal) at 2 rad/s for 20 s with a bias of 0.05
+  // rad/s on x; the accelerometer is exact. Gated with a 1 rad/s scale the learning runs at
+  // 1 / (1 + 2^2) of its rate: the learnt bias is well below the ungated filter's.
+  auto learnt = [](double scale) {
+    AttitudeSettings s;
+    s.bias_rate_scale = scale;
+    AttitudeFilter f(s);
+    const double omega = 2.0;
+    for (int k = 0; k <= 2000; ++k) {
+      const double t = 0.01 * k;
+      const Quat r(Eigen::AngleAxisd(omega * t, Vec3::UnitX()));
+      f.update_gyroscope(t, Vec3(omega + 0.05, 0.0, 0.0));
+      f.update_accelerometer(t, static_reading(r));
+    }
+    return f.gyro_bias().x();
+  };
+  const double ungated = learnt(0.0), gated = learnt(1.0);
+  EXPECT_GT(ungated, 0.5 * 0.05);
+  EXPECT_LT(gated, 0.5 * ungated);
+  EXPECT_GT(gated, 0.0);
+}
+
 TEST(AttitudeFilter, LearntBiasIsClampedToMaxBias) {
   AttitudeSettings s;
   s.max_bias = 0.02;

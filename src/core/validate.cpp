@@ -53,6 +53,8 @@ const Entry kEntries[] = {
     WC_SETTING(attitude.gain, closed(0.0, kMaxGain, "1/s")),
     WC_SETTING(attitude.integral_gain, closed(0.0, kMaxGain, "1/s^2")),
     WC_SETTING(attitude.max_bias, closed(0.0, 10.0, "rad/s")),
+    WC_SETTING(attitude.bias_rate_scale, closed(0.0, kMaxRate, "rad/s")),
+    WC_SETTING(attitude.bias_rate_time, positive(kMaxTime, "s")),
     WC_SETTING(attitude.accel_rejection, positive(100.0, "m/s^2")),
     WC_SETTING(attitude.initial_gain, closed(0.0, kMaxGain, "1/s")),
     WC_SETTING(attitude.initial_time, closed(0.0, kMaxTime, "s")),

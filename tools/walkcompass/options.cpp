@@ -24,6 +24,7 @@ constexpr OptionSetting kOptionSettings[] = {
     {"--palm-turn-lead", "local.palm_turn_lead"},
     {"--imt-clean-field", "global.imt_clean_field_ut"},
     {"--north-spread", "global.robust.spread_scale_ut"},
+    {"--attitude-bias-rate", "attitude.bias_rate_scale"},
     {"--lat", "site.lat_deg"},
     {"--lon", "site.lon_deg"},
     {"--date", "site.date_year"},
@@ -109,6 +110,11 @@ void add_estimator_options(CLI::App& cmd, EstimatorOptions& o) {
                  "this)^2), spread = how much the levelled field changed within it. 0 = every\n"
                  "reading alike")
       ->capture_default_str();
+  cmd.add_option("--attitude-bias-rate", o.attitude_bias_rate,
+                 "rad/s: the attitude learns the gyroscope's bias by 1 / (1 + (r / this)^2), r =\n"
+                 "the RMS rate about horizontal axes over 1 s (a swinging arm tilts it). 0 = at\n"
+                 "every rate alike")
+      ->capture_default_str();
   cmd.add_flag("--smooth", o.smooth,
                "offline: north from the readings before and after each step (more accurate, not\n"
                "what a phone gets live). Reads the recording whole");
@@ -156,6 +162,7 @@ EstimatorSettings make_settings(const EstimatorOptions& o, const TraceMeta& meta
   if (auto src = north_source_from_string(o.north)) s.global.source = *src;
   s.global.imt_clean_field_ut = o.imt_clean_field_ut;
   s.global.robust.spread_scale_ut = o.north_spread_ut;
+  s.attitude.bias_rate_scale = o.attitude_bias_rate;
   TraceMeta site = meta;
   const TraceMeta given = option_site(o);
   if (given.location) site.location = given.location;

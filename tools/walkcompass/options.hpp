@@ -24,6 +24,7 @@ struct EstimatorOptions {
   bool smooth = false;
   double imt_clean_field_ut = 2.0;  ///< µT, IMT's clean-field rule (0: the paper's IMT alone)
   double north_spread_ut = RobustNorthSettings{}.spread_scale_ut;  ///< µT (0: readings alike)
+  double attitude_bias_rate = AttitudeSettings{}.bias_rate_scale;  ///< rad/s (0: every rate)
   std::optional<double> lat_deg, lon_deg, alt_km;
   std::string date;  ///< decimal year or YYYY-MM-DD; empty: meta.json's
 };

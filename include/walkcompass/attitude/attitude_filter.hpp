@@ -15,6 +15,14 @@ struct AttitudeSettings {
   double gain = 0.5;            ///< 1/s, proportional gain of the accelerometer correction
   double integral_gain = 0.02;  ///< 1/s^2, integral gain (gyroscope bias learning)
   double max_bias = 0.2;        ///< rad/s, clamp of the learnt bias per axis
+  /// rad/s: the bias is learnt with the weight 1 / (1 + (rms rate / this)^2), rms rate = the
+  /// RMS rotation rate about horizontal axes over the last `bias_rate_time`. While the phone
+  /// tilts fast (a swinging arm, a thigh) the slow part of the accelerometer error also holds the gyroscope's scale and
+  /// axis errors times the rotation and the limb's acceleration: learnt as a bias, they tilt
+  /// the attitude (docs/research/north.md, "The tilt of a swinging phone"). 0: learnt at every
+  /// rate alike.
+  double bias_rate_scale = 0.0;
+  double bias_rate_time = 1.0;  ///< s, time constant of that RMS rate (about one stride)
   /// m/s^2: accelerometer readings whose norm differs from 9.81 by more than this correct the
   /// attitude with a reduced weight (heel strikes, arm swing).
   double accel_rejection = 3.0;
@@ -55,6 +63,7 @@ class AttitudeFilter {
   Quat q_ = Quat::Identity();
   Vec3 bias_ = Vec3::Zero();
   Vec3 last_rate_ = Vec3::Zero();
+  double rate2_ = 0.0;  // (rad/s)^2, low-passed squared rotation rate (bias_rate_time)
   // rad, rotation vector (device frame): the last accelerometer correction, applied with the next
   // gyroscope step (update_accelerometer).
   Vec3 correction_ = Vec3::Zero();
