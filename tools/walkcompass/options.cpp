@@ -25,6 +25,9 @@ constexpr OptionSetting kOptionSettings[] = {
     {"--imt-clean-field", "global.imt_clean_field_ut"},
     {"--north-spread", "global.robust.spread_scale_ut"},
     {"--attitude-bias-rate", "attitude.bias_rate_scale"},
+    {"--north-window", "global.robust.window"},
+    {"--north-lost-readings", "global.robust.lost_readings"},
+    {"--north-tracking-time", "global.tracking_time"},
     {"--lat", "site.lat_deg"},
     {"--lon", "site.lon_deg"},
     {"--date", "site.date_year"},
@@ -110,6 +113,22 @@ void add_estimator_options(CLI::App& cmd, EstimatorOptions& o) {
                  "this)^2), spread = how much the levelled field changed within it. 0 = every\n"
                  "reading alike")
       ->capture_default_str();
+  cmd.add_option("--north-window", o.north_window,
+                 "s, with --north robust: the fit uses the 1 s compass readings of the last this")
+      ->capture_default_str();
+  cmd.add_option("--north-lost-readings", o.north_lost_readings,
+                 "with --north robust: search for north again as soon as this many newest readings\n"
+                 "all lie beyond the fit's scale. 0 = only every 20 s")
+      ->capture_default_str();
+  cmd.add_option("--north-tracking-time", o.north_tracking_time,
+                 "s, the tracking loop's 1 / natural frequency (--north tracking, and robust's north\n"
+                 "before its first reading and its drift hint)")
+      ->capture_default_str();
+  cmd.add_option("--north-palm-complementary", o.north_palm_complementary,
+                 "with --north robust: 1 = steps in the palm take the complementary's north, 0 = the\n"
+                 "robust fit's")
+      ->check(CLI::Range(0, 1))
+      ->capture_default_str();
   cmd.add_option("--attitude-bias-rate", o.attitude_bias_rate,
                  "rad/s: the attitude learns the gyroscope's bias by 1 / (1 + (r / this)^2), r =\n"
                  "the RMS rate about horizontal axes over 1 s (a swinging arm tilts it). 0 = at\n"
@@ -163,6 +182,10 @@ EstimatorSettings make_settings(const EstimatorOptions& o, const TraceMeta& meta
   s.global.imt_clean_field_ut = o.imt_clean_field_ut;
   s.global.robust.spread_scale_ut = o.north_spread_ut;
   s.attitude.bias_rate_scale = o.attitude_bias_rate;
+  s.global.robust.window = o.north_window;
+  s.global.robust.lost_readings = o.north_lost_readings;
+  s.global.tracking_time = o.north_tracking_time;
+  s.global.palm_complementary = o.north_palm_complementary != 0;
   TraceMeta site = meta;
   const TraceMeta given = option_site(o);
   if (given.location) site.location = given.location;
