@@ -25,6 +25,7 @@ constexpr OptionSetting kOptionSettings[] = {
     {"--imt-clean-field", "global.imt_clean_field_ut"},
     {"--north-spread", "global.robust.spread_scale_ut"},
     {"--attitude-bias-rate", "attitude.bias_rate_scale"},
+    {"--attitude-rejection", "attitude.accel_rejection"},
     {"--north-window", "global.robust.window"},
     {"--north-lost-readings", "global.robust.lost_readings"},
     {"--north-tracking-time", "global.tracking_time"},
@@ -134,6 +135,10 @@ void add_estimator_options(CLI::App& cmd, EstimatorOptions& o) {
                  "the RMS rate about horizontal axes over 1 s (a swinging arm tilts it). 0 = at\n"
                  "every rate alike")
       ->capture_default_str();
+  cmd.add_option("--attitude-rejection", o.attitude_rejection,
+                 "m/s^2: an accelerometer reading corrects the attitude by 1 / (1 + ((|a| - g) /\n"
+                 "this)^2) (heel strikes, arm swing)")
+      ->capture_default_str();
   cmd.add_flag("--smooth", o.smooth,
                "offline: north from the readings before and after each step (more accurate, not\n"
                "what a phone gets live). Reads the recording whole");
@@ -182,6 +187,7 @@ EstimatorSettings make_settings(const EstimatorOptions& o, const TraceMeta& meta
   s.global.imt_clean_field_ut = o.imt_clean_field_ut;
   s.global.robust.spread_scale_ut = o.north_spread_ut;
   s.attitude.bias_rate_scale = o.attitude_bias_rate;
+  s.attitude.accel_rejection = o.attitude_rejection;
   s.global.robust.window = o.north_window;
   s.global.robust.lost_readings = o.north_lost_readings;
   s.global.tracking_time = o.north_tracking_time;

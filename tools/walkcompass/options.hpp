@@ -25,6 +25,7 @@ struct EstimatorOptions {
   double imt_clean_field_ut = 2.0;  ///< µT, IMT's clean-field rule (0: the paper's IMT alone)
   double north_spread_ut = RobustNorthSettings{}.spread_scale_ut;  ///< µT (0: readings alike)
   double attitude_bias_rate = AttitudeSettings{}.bias_rate_scale;  ///< rad/s (0: every rate)
+  double attitude_rejection = AttitudeSettings{}.accel_rejection;  ///< m/s^2
   double north_window = RobustNorthSettings{}.window;  ///< s, the robust fit's readings
   int north_lost_readings = RobustNorthSettings{}.lost_readings;  ///< readings (0: scheduled only)
   double north_tracking_time = GlobalDirectionSettings{}.tracking_time;  ///< s
