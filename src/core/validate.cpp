@@ -42,12 +42,13 @@ constexpr SettingRange positive(double hi, std::string_view unit = {}) {  // (0,
   Entry {                                                                                  \
     #path, range, [](const EstimatorSettings& s) { return static_cast<double>(s.path); }   \
   }
-// The five fields of a placement's per-step rule (LocalDirectionSettings::palm, ...).
+// The numeric fields of a placement's per-step rule (LocalDirectionSettings::palm, ...).
 #define WC_RULE(p)                                                                 \
   WC_SETTING(local.p.lag, closed(-1.0, 1.0, "step periods")),                      \
       WC_SETTING(local.p.median_steps, closed(1.0, kMaxSteps, "steps")),           \
       WC_SETTING(local.p.max_step_disagreement_deg, closed(0.0, 360.0, "deg")),    \
-      WC_SETTING(local.p.sigma_per_spread, closed(0.0, 100.0))
+      WC_SETTING(local.p.sigma_per_spread, closed(0.0, 100.0)),                    \
+      WC_SETTING(local.p.step_part_weight, closed(0.0, 1.0))
 
 const Entry kEntries[] = {
     WC_SETTING(attitude.gain, closed(0.0, kMaxGain, "1/s")),

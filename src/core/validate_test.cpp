@@ -43,7 +43,10 @@ TEST(Validate, ImpossibleValuesAreRefused) {
   s.placement.min_confidence = 1.5;
   s.global.robust.window = -60.0;
   s.local.palm.median_steps = 0;
-  EXPECT_EQ(names(validate(s)), "local.palm.median_steps placement.min_confidence global.robust.window ");
+  s.local.swing.step_part_weight = 1.5;
+  EXPECT_EQ(names(validate(s)),
+            "local.palm.median_steps local.swing.step_part_weight placement.min_confidence "
+            "global.robust.window ");
 }
 
 TEST(Validate, TheEndsOfARange) {

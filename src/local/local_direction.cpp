@@ -213,12 +213,16 @@ std::optional<StepDirection> covariance_step_direction(const StepWindow& w, doub
 }
 
 std::optional<StepDirection> axis_sign_step_direction(const StepWindow& w, double lag,
-                                                      bool stride_harmonic) {
+                                                      double step_part_weight) {
   auto axis = principal_axis(w);
-  const auto cov = stride_harmonic ? vertical_covariance<true>(w, lag) : vertical_covariance(w, lag);
+  const bool whole = step_part_weight >= 1.0;
+  const auto cov = whole ? vertical_covariance(w, lag) : vertical_covariance<true>(w, lag);
   if (!axis || !cov) return std::nullopt;
   StepDirection out;
-  const double c = (stride_harmonic ? cov->stride_part : cov->d).dot(axis->head<2>());
+  // stride part + weight x (whole - stride part): the whole covariance at weight 1.
+  const Eigen::Vector2d d =
+      whole ? cov->d : Eigen::Vector2d(cov->stride_part + step_part_weight * (cov->d - cov->stride_part));
+  const double c = d.dot(axis->head<2>());
   out.world = c >= 0.0 ? *axis : -*axis;
   out.strength = std::abs(c);
   return out;
@@ -289,7 +293,7 @@ std::optional<StepDirection> hwa_rule_step_direction(const StepWindow& w, Placem
     case StepRule::vertical_covariance:
       return covariance_step_direction(w, rule.lag);
     case StepRule::axis_sign:
-      return axis_sign_step_direction(w, rule.lag, rule.stride_harmonic);
+      return axis_sign_step_direction(w, rule.lag, rule.step_part_weight);
     case StepRule::best_of_pocket_templates: {
       // Front or back pocket: the profile that explains more of the forward signal.
       const auto [front, back] = hwa_step_directions<2>(

@@ -289,14 +289,23 @@ struct VigorousSwing {
 TEST(AxisSignStepDirection, StrideHarmonicSignIgnoresTheStepFrequencyPart) {
   const VigorousSwing walk;
   const Window win(walk, -kPerStep - 8, kPerStep);
-  const auto whole = axis_sign_step_direction(win.w, walk.lag, false);
-  const auto stride = axis_sign_step_direction(win.w, walk.lag, true);
+  const auto whole = axis_sign_step_direction(win.w, walk.lag, 1.0);
+  const auto stride = axis_sign_step_direction(win.w, walk.lag, 0.0);
   ASSERT_TRUE(whole && stride);
   EXPECT_LT(angle_deg(whole->world, -walk.forward), 1e-6);  // the whole covariance: reversed
   EXPECT_LT(angle_deg(stride->world, walk.forward), 1e-6);  // its stride-frequency part: right
   // The stride part: 4 x 0.3 / 2 x cos(2 pi lag) (the vertical is read lag later, its own
   // stride part lags by lag more).
   EXPECT_NEAR(stride->strength, 0.6 * std::cos(kPi * 2.0 * walk.lag), 0.02);
+  // A weight in between: the stride part plus that share of the rest, linear in the weight.
+  const double c_whole = -whole->strength, c_stride = stride->strength;  // along forward
+  for (const double weight : {0.25, 0.5, 0.75}) {
+    const auto mixed = axis_sign_step_direction(win.w, walk.lag, weight);
+    ASSERT_TRUE(mixed);
+    const double c = c_stride + weight * (c_whole - c_stride);
+    EXPECT_NEAR(mixed->strength, std::abs(c), 1e-9) << weight;
+    EXPECT_LT(angle_deg(mixed->world, c >= 0.0 ? walk.forward : Vec3(-walk.forward)), 1e-6) << weight;
+  }
 }
 
 TEST(PrincipalAxis, PureOscillationAlongAKnownAxis) {

@@ -109,7 +109,7 @@ TEST(StrideDirectionFilter, ResetForgetsTheWalk) {
 // A vigorous straight-armed swing (a walker of the simulated population's range): the arm
 // pendulum's own centripetal acceleration, step-periodic, co-varies with the vertical the wrong
 // way and outweighs the stride-frequency part. The whole covariance signs nearly every step
-// backward; its stride-frequency part (PlacementRule::stride_harmonic) with the per-walk
+// backward; its stride-frequency part (PlacementRule::step_part_weight 0) with the per-walk
 // decision signs them right.
 double swing_flip_share(const LocalDirectionSettings& local) {
   sim::SimSettings s;
@@ -139,11 +139,11 @@ double swing_flip_share(const LocalDirectionSettings& local) {
 
 TEST(StrideDirectionFilter, VigorousSwingSignedByTheStrideHarmonic) {
   LocalDirectionSettings old_rule;
-  old_rule.swing.stride_harmonic = false;
+  old_rule.swing.step_part_weight = 1.0;
   old_rule.swing_sign.memory_steps = 0.0;
   EXPECT_GT(swing_flip_share(old_rule), 0.5);  // the rule this replaces: mostly backward
   LocalDirectionSettings stride_part;  // off by default: docs/research/local-direction.md
-  stride_part.swing.stride_harmonic = true;
+  stride_part.swing.step_part_weight = 0.0;
   EXPECT_LT(swing_flip_share(stride_part), 0.03);
 }
 

@@ -62,12 +62,13 @@ struct PlacementRule {
   /// 1, the 1-sigma's factor on the spread of the filtered steps for this placement;
   /// 0: LocalDirectionSettings::sigma_per_spread.
   double sigma_per_spread = 0.0;
-  /// axis_sign only: sign by the stride-frequency part of the vertical covariance ("the hand is
-  /// higher when it is in front of the body"), leaving out its step-frequency part, which in the
-  /// swinging hand is the arm pendulum's own centripetal acceleration, whose horizontal share
-  /// points the wrong way and grows with the swing (docs/research/local-direction.md, "Swing
-  /// sign").
-  bool stride_harmonic = false;
+  /// 0..1, axis_sign only: the weight of the step-frequency part of the vertical covariance in
+  /// the sign, against 1 for its stride-frequency part ("the hand is higher when it is in front
+  /// of the body", right for every walker). The step-frequency part is mostly the levelled
+  /// frame's tilt error and the pendulum's own centripetal acceleration, of either sign, larger
+  /// the more vigorous the swing (docs/research/local-direction.md, "Swing sign"). 1 = the whole
+  /// covariance, 0 = the stride-frequency part alone.
+  double step_part_weight = 1.0;
 };
 
 /// Local walking direction (paper section 4.2). Every value, whether physical or fitted, and
@@ -177,11 +178,11 @@ struct StepDirection {
                                                                      double lag);
 
 /// Axis-and-sign rule (swing): the principal horizontal axis of the stride, oriented by the sign
-/// of the vertical covariance at `lag`; with `stride_harmonic`, of its stride-frequency part only
-/// (PlacementRule::stride_harmonic).
+/// of the vertical covariance at `lag`, its step-frequency part weighted by `step_part_weight`
+/// (PlacementRule::step_part_weight; 1: the whole covariance).
 [[nodiscard]] std::optional<StepDirection> axis_sign_step_direction(const StepWindow& w,
                                                                     double lag,
-                                                                    bool stride_harmonic = false);
+                                                                    double step_part_weight = 1.0);
 
 /// The paper's rule. `previous` (levelled frame) orients the principal axis; may be empty.
 [[nodiscard]] std::optional<StepDirection> paper_step_direction(
