@@ -79,6 +79,8 @@ const Entry kEntries[] = {
     WC_SETTING(local.warmup_steps, closed(0.0, kMaxCount, "steps")),
     WC_SETTING(local.trim_deg, positive(180.0, "deg")),
     WC_SETTING(local.sign_steps, closed(1.0, kMaxSteps, "steps")),
+    WC_SETTING(local.swing_sign.memory_steps, closed(0.0, kMaxCount, "steps")),
+    WC_SETTING(local.swing_sign.min_majority_steps, closed(0.0, kMaxCount, "steps")),
     WC_SETTING(local.max_turn_rate, positive(kMaxRate, "rad/s")),
     WC_SETTING(local.palm_axis_prior, closed(0.0, 1.0)),
     WC_SETTING(local.palm_turn_lead, closed(0.0, 2.0, "s")),

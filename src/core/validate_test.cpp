@@ -44,9 +44,10 @@ TEST(Validate, ImpossibleValuesAreRefused) {
   s.global.robust.window = -60.0;
   s.local.palm.median_steps = 0;
   s.local.swing.step_part_weight = 1.5;
+  s.local.swing_sign.min_majority_steps = -1.0;
   EXPECT_EQ(names(validate(s)),
-            "local.palm.median_steps local.swing.step_part_weight placement.min_confidence "
-            "global.robust.window ");
+            "local.palm.median_steps local.swing.step_part_weight "
+            "local.swing_sign.min_majority_steps placement.min_confidence global.robust.window ");
 }
 
 TEST(Validate, TheEndsOfARange) {

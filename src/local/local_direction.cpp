@@ -223,8 +223,12 @@ std::optional<StepDirection> axis_sign_step_direction(const StepWindow& w, doubl
   const Eigen::Vector2d d =
       whole ? cov->d : Eigen::Vector2d(cov->stride_part + step_part_weight * (cov->d - cov->stride_part));
   const double c = d.dot(axis->head<2>());
+  const double c_whole = cov->d.dot(axis->head<2>());
   out.world = c >= 0.0 ? *axis : -*axis;
-  out.strength = std::abs(c);
+  // The size of the forward signal is the whole covariance's at any weight: the weight chooses
+  // the sign only (the weak-stride test compares this with the walk's recent strides).
+  out.strength = std::abs(c_whole);
+  out.whole_agrees = (c_whole >= 0.0) == (c >= 0.0);
   return out;
 }
 

@@ -294,17 +294,21 @@ TEST(AxisSignStepDirection, StrideHarmonicSignIgnoresTheStepFrequencyPart) {
   ASSERT_TRUE(whole && stride);
   EXPECT_LT(angle_deg(whole->world, -walk.forward), 1e-6);  // the whole covariance: reversed
   EXPECT_LT(angle_deg(stride->world, walk.forward), 1e-6);  // its stride-frequency part: right
-  // The stride part: 4 x 0.3 / 2 x cos(2 pi lag) (the vertical is read lag later, its own
-  // stride part lags by lag more).
-  EXPECT_NEAR(stride->strength, 0.6 * std::cos(kPi * 2.0 * walk.lag), 0.02);
-  // A weight in between: the stride part plus that share of the rest, linear in the weight.
-  const double c_whole = -whole->strength, c_stride = stride->strength;  // along forward
-  for (const double weight : {0.25, 0.5, 0.75}) {
+  // The strength is the whole covariance's at every weight (the weight chooses the sign).
+  EXPECT_NEAR(stride->strength, whole->strength, 1e-12);
+  EXPECT_TRUE(whole->whole_agrees);
+  EXPECT_FALSE(stride->whole_agrees);
+  // Along forward: the stride part 4 x 0.3 / 2 x cos(2 pi lag) (the vertical is read lag later,
+  // its own stride part lags by lag more), the whole covariance -strength. A weight in between
+  // signs by the stride part plus that share of the rest.
+  const double c_stride = 0.6 * std::cos(kPi * 2.0 * walk.lag), c_whole = -whole->strength;
+  for (const double weight : {0.0, 0.1, 0.25, 0.5, 0.75, 0.9}) {
+    const double c = c_stride + weight * (c_whole - c_stride);
+    if (std::abs(c) < 0.05) continue;  // too near the crossing for the 0.02 of c_stride
     const auto mixed = axis_sign_step_direction(win.w, walk.lag, weight);
     ASSERT_TRUE(mixed);
-    const double c = c_stride + weight * (c_whole - c_stride);
-    EXPECT_NEAR(mixed->strength, std::abs(c), 1e-9) << weight;
     EXPECT_LT(angle_deg(mixed->world, c >= 0.0 ? walk.forward : Vec3(-walk.forward)), 1e-6) << weight;
+    EXPECT_EQ(mixed->whole_agrees, c < 0.0) << weight;
   }
 }
 

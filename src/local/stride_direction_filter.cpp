@@ -61,8 +61,13 @@ StrideEstimate StrideDirectionFilter::update(const StepWindow& w, Placement plac
   remember(dir, w, placement);
   // The swinging hand's sign evidence, per walk (the swing's strides only; a stride the
   // classifier calls otherwise does not move the phone in the hand, so it does not reset it).
-  if (placement == Placement::swing && state_.done.back().valid)
-    state_.swing_sign.add(state_.done.back().local);
+  if (placement == Placement::swing && state_.done.back().valid && dir) {
+    DoneStep& d = state_.done.back();
+    state_.swing_sign.add(d.local, dir->whole_agrees);
+    // The other placements' sign vote reads the recent steps' signs: it keeps reading the
+    // whole covariance's, whatever PlacementRule::step_part_weight the swing's own decision uses.
+    if (!dir->whole_agrees) d.local = -d.local;
+  }
   if (!gather(rule, w.index)) {
     out.flags |= kStepWarmingUp;
     return out;

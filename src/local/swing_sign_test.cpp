@@ -36,6 +36,25 @@ TEST(SwingSign, ANewGripTakesOverAfterAboutTheMemory) {
   EXPECT_LE(steps, 8);
 }
 
+TEST(SwingSign, TheWholeCovarianceDecidesUntilTheStepsHaveAClearMajority) {
+  SwingSign s(SwingSignSettings{.memory_steps = 40.0, .min_majority_steps = 5.0});
+  // The steps' sign says forward, the whole covariance backward: 3 steps are no majority yet.
+  for (int i = 0; i < 3; ++i) s.add(kForward, false);
+  EXPECT_TRUE(s.orient(kForward).isApprox(-kForward));
+  for (int i = 0; i < 3; ++i) s.add(kForward, false);  // 6 steps (5.6 after the forgetting)
+  EXPECT_TRUE(s.orient(-kForward).isApprox(kForward));
+  // Without the threshold the steps' sign decides from the first step.
+  SwingSign own(SwingSignSettings{.memory_steps = 40.0, .min_majority_steps = 0.0});
+  own.add(kForward, false);
+  EXPECT_TRUE(own.orient(-kForward).isApprox(kForward));
+  // Where both agree (step_part_weight 1) the threshold changes nothing.
+  SwingSign both(SwingSignSettings{.memory_steps = 40.0, .min_majority_steps = 5.0});
+  both.add(kForward);
+  EXPECT_TRUE(both.orient(-kForward).isApprox(kForward));
+  both.reset();
+  EXPECT_TRUE(both.orient(-kForward).isApprox(-kForward));
+}
+
 TEST(SwingSign, ResetForgets) {
   SwingSign s(SwingSignSettings{.memory_steps = 30.0});
   for (int i = 0; i < 10; ++i) s.add(kForward);

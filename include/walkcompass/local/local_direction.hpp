@@ -165,6 +165,10 @@ struct StepDirection {
   /// horizontal plane; where the bounce dwarfs the forward signal the direction cannot be
   /// resolved finer than this times the vertical's error (docs/research/local-direction.md, "ms-ilc palm").
   double tilt_sensitivity = 0.0;
+  /// axis_sign with PlacementRule::step_part_weight below 1: whether the whole covariance signs
+  /// the axis the same way as the weighted one (true where the rule does not weigh its parts).
+  /// The swing's per-walk decision keeps both (SwingSign).
+  bool whole_agrees = true;
 };
 
 /// HWA rule: matched filter over [t - period, t + period).
