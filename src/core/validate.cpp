@@ -42,12 +42,13 @@ constexpr SettingRange positive(double hi, std::string_view unit = {}) {  // (0,
   Entry {                                                                                  \
     #path, range, [](const EstimatorSettings& s) { return static_cast<double>(s.path); }   \
   }
-// The five fields of a placement's per-step rule (LocalDirectionSettings::palm, ...).
+// The numeric fields of a placement's per-step rule (LocalDirectionSettings::palm, ...).
 #define WC_RULE(p)                                                                 \
   WC_SETTING(local.p.lag, closed(-1.0, 1.0, "step periods")),                      \
       WC_SETTING(local.p.median_steps, closed(1.0, kMaxSteps, "steps")),           \
       WC_SETTING(local.p.max_step_disagreement_deg, closed(0.0, 360.0, "deg")),    \
-      WC_SETTING(local.p.sigma_per_spread, closed(0.0, 100.0))
+      WC_SETTING(local.p.sigma_per_spread, closed(0.0, 100.0)),                    \
+      WC_SETTING(local.p.step_part_weight, closed(0.0, 1.0))
 
 const Entry kEntries[] = {
     WC_SETTING(attitude.gain, closed(0.0, kMaxGain, "1/s")),
@@ -80,6 +81,8 @@ const Entry kEntries[] = {
     WC_SETTING(local.warmup_steps, closed(0.0, kMaxCount, "steps")),
     WC_SETTING(local.trim_deg, positive(180.0, "deg")),
     WC_SETTING(local.sign_steps, closed(1.0, kMaxSteps, "steps")),
+    WC_SETTING(local.swing_sign.memory_steps, closed(0.0, kMaxCount, "steps")),
+    WC_SETTING(local.swing_sign.min_majority_steps, closed(0.0, kMaxCount, "steps")),
     WC_SETTING(local.max_turn_rate, positive(kMaxRate, "rad/s")),
     WC_SETTING(local.palm_axis_prior, closed(0.0, 1.0)),
     WC_SETTING(local.palm_turn_lead, closed(0.0, 2.0, "s")),
