@@ -12,17 +12,25 @@ target_compile_definitions(walkcompass_unit_tests PRIVATE
   WALKCOMPASS_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 gtest_discover_tests(walkcompass_unit_tests PROPERTIES LABELS unit DISCOVERY_TIMEOUT 60)
 
-# Real-data tests: the per-placement targets on ../shared/data/real (or $WALKCOMPASS_CORPUS).
-# Label "real"; each test prints that it was skipped when the corpus is absent.
-file(GLOB WALKCOMPASS_REAL_TESTS CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/real/*_test.cpp)
-if(WALKCOMPASS_REAL_TESTS)
-  add_executable(walkcompass_real_tests ${WALKCOMPASS_REAL_TESTS})
-  target_link_libraries(walkcompass_real_tests PRIVATE walkcompass GTest::gtest_main)
-  target_compile_options(walkcompass_real_tests PRIVATE ${WALKCOMPASS_WARNINGS})
-  target_compile_definitions(walkcompass_real_tests PRIVATE
-    WALKCOMPASS_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
-  gtest_discover_tests(walkcompass_real_tests PROPERTIES LABELS real DISCOVERY_TIMEOUT 60)
-endif()
+# Tests on the real corpus, one executable per folder of *_test.cpp files: the per-placement
+# targets on ../shared/data/real (or $WALKCOMPASS_CORPUS; tests/real, label "real") and the
+# generalisation targets (per walker, held in front, re-mounting, a small population; tests/lowo,
+# labels "real" and "lowo"). Each test prints that it was skipped when the corpus is absent.
+# (Tests listed from the sources, gtest_add_tests: the discovered kind take one label only.)
+function(walkcompass_add_data_tests name)
+  file(GLOB sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/${name}/*_test.cpp)
+  if(sources)
+    add_executable(walkcompass_${name}_tests ${sources})
+    target_link_libraries(walkcompass_${name}_tests PRIVATE walkcompass GTest::gtest_main)
+    target_compile_options(walkcompass_${name}_tests PRIVATE ${WALKCOMPASS_WARNINGS})
+    target_compile_definitions(walkcompass_${name}_tests PRIVATE
+      WALKCOMPASS_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+    gtest_add_tests(TARGET walkcompass_${name}_tests SOURCES ${sources} TEST_LIST tests)
+    set_tests_properties(${tests} PROPERTIES LABELS "${ARGN}")
+  endif()
+endfunction()
+walkcompass_add_data_tests(real real)
+walkcompass_add_data_tests(lowo real lowo)
 
 # The command-line tool, tested through CTest (cli label).
 if(WALKCOMPASS_BUILD_TOOL)

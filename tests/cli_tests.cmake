@@ -133,7 +133,9 @@ wc_stderr_cases(range no_fixture
   "north_spread|run ${SAMPLE} --north-spread 150|--north-spread: global.robust.spread_scale_ut = 150: allowed \\[0, 100\\] uT.*exit=2"
   "lat|batch ${SAMPLE} -o ${CMAKE_CURRENT_BINARY_DIR}/range_lat --lat 95 --lon 0|--lat: site.lat_deg = 95: allowed \\[-90, 90\\] deg.*exit=2"
   "date|eval ${SAMPLE} --date 1850.5|--date: site.date_year = 1850.5: allowed \\[1900, 2100\\] decimal year.*exit=2"
-  "lat_alone|run ${SAMPLE} --lat 45|--lat and --lon go together.*exit=2")
+  "lat_alone|run ${SAMPLE} --lat 45|--lat and --lon go together.*exit=2"
+  "set_range|eval ${SAMPLE} --set local.trim_deg=-1|local.trim_deg = -1: allowed .0, 180. deg.*exit=2"
+  "set_unknown|eval ${SAMPLE} --set local.nothing=1|--set: no setting 'local.nothing'.*exit=2")
 # --version, and the exit codes: 0 ok, 1 some recordings failed, 2 bad input or usage (CLI11's
 # own usage errors 105-109 included); --help documents them.
 add_test(NAME cli.version COMMAND ${WC} --version)

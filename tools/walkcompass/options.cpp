@@ -8,6 +8,7 @@
 #include "walkcompass/geomag/decimal_year.hpp"
 #include "walkcompass/global/batch.hpp"
 #include "walkcompass/validate.hpp"
+#include "set_option.hpp"
 
 namespace walkcompass::cli {
 
@@ -118,6 +119,12 @@ void add_estimator_options(CLI::App& cmd, EstimatorOptions& o) {
                  "site height above the WGS-84 ellipsoid, km, with --lat --lon (default 0)");
   cmd.add_option("--date", o.date,
                  "date of the recording, decimal year or YYYY-MM-DD (default: meta.json)");
+  std::string paths;
+  for (const std::string_view p : settable_paths()) (paths += paths.empty() ? "" : ", ") += p;
+  cmd.add_option("--set", o.set,
+                 "PATH=VALUE: one estimator constant by its member path, for the\n"
+                 "leave-one-walker-out fits (scripts/lowo.sh; repeatable). Paths: " + paths)
+      ->group("Fitting");
   for (const OptionSetting& m : kOptionSettings) {
     CLI::Option* opt = cmd.get_option_no_throw(std::string(m.option));
     if (const auto range = setting_range(m.setting); opt != nullptr && range)
@@ -175,6 +182,7 @@ EstimatorSettings make_settings(const EstimatorOptions& o, const TraceMeta& meta
     s.steps.force_anchor = true;
     s.steps.sum_of_axes = o.anchor == "sum";
   }
+  for (const std::string& a : o.set) apply_set(s, a);
   return s;
 }
 

@@ -5,6 +5,7 @@
 #include <optional>
 #include <stdexcept>
 #include <string>
+#include <vector>
 
 #include "walkcompass/io/input_summary.hpp"
 #include "walkcompass/io/recording.hpp"
@@ -26,6 +27,7 @@ struct EstimatorOptions {
   double north_spread_ut = RobustNorthSettings{}.spread_scale_ut;  ///< µT (0: readings alike)
   std::optional<double> lat_deg, lon_deg, alt_km;
   std::string date;  ///< decimal year or YYYY-MM-DD; empty: meta.json's
+  std::vector<std::string> set;  ///< --set PATH=VALUE, applied last (set_option.hpp)
 };
 
 /// A refused option value or combination: the command exits with code 2 (usage).
