@@ -3,24 +3,33 @@
 src/local/forward_template.cpp. Run after any change to heel-strike detection (the profiles are
 relative to the detected anchor):
 
-    python3 scripts/fit_templates.py [BUILD_DIR] [CORPUS] [--fit-user USER|all]
+    python3 scripts/fit_templates.py [BUILD_DIR] [CORPUS] [--fit-user USER|all] [--only kEar,...]
 
 It runs `walkcompass hwa CORPUS/inria-attitude --by-detail --fit-user USER` and replaces the
 kPalm, kPocket (front pocket), kBackPocket, kEar and kSwing tables. USER (default Guillaume: the
 other walker's traces are the check and are never fitted on) is a trace-name prefix; "all" fits
-on every walker's traces (linked under one user name in a temporary folder). Leave-one-walker-out:
+on every walker's traces (linked under one user name in a temporary folder). --only replaces
+just the tables named (comma-separated). The shipped tables: kEar fitted on all, the others on
+Guillaume with an older heel-strike detector (docs/research/constants-local.md). Leave-one-walker-out:
 fit on each walker, build, and score the other with `walkcompass eval --by-walker`
 (docs/research/constants-local.md, "Leave-one-walker-out")."""
 import json, os, re, subprocess, sys, tempfile
 
-args = [a for a in sys.argv[1:] if not a.startswith("--fit-user")]
-user = "Guillaume"
-for i, a in enumerate(sys.argv[1:]):
-    if a == "--fit-user":
-        user = sys.argv[i + 2]
-        args.remove(user)
-    elif a.startswith("--fit-user="):
-        user = a.split("=", 1)[1]
+def option(name, default):
+    """--name VALUE or --name=VALUE, removed from `args`."""
+    for i, a in enumerate(args):
+        if a == name and i + 1 < len(args):
+            value = args[i + 1]
+            del args[i:i + 2]
+            return value
+        if a.startswith(name + "="):
+            del args[i]
+            return a.split("=", 1)[1]
+    return default
+
+args = sys.argv[1:]
+user = option("--fit-user", "Guillaume")
+only = option("--only", "")
 root = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
 build = args[0] if len(args) > 0 else os.path.join(root, "build")
 corpus = args[1] if len(args) > 1 else os.environ.get(
@@ -51,6 +60,10 @@ names = {"kPalm": "palm/Texting", "kPocket": "pocket/FrontPocket",
          "kBackPocket": "pocket/BackPocket", "kEar": "ear/Phoning", "kSwing": "swing/Swinging"}
 path = os.path.join(root, "src", "local", "forward_template.cpp")
 src = open(path).read()
+if only:
+    unknown = set(only.split(",")) - set(names)
+    assert not unknown, f"--only: no table {sorted(unknown)} (tables: {', '.join(names)})"
+    names = {k: v for k, v in names.items() if k in only.split(",")}
 for const, group in names.items():
     src, n = re.subn(r"(constexpr double %s\[\] = \{)[^}]*(\};)" % const,
                      lambda m: m.group(1) + rows[group] + m.group(2), src)

@@ -21,6 +21,9 @@
 #   SCORE=median     what the fit minimises per placement: median (of the local error, default),
 #                    p90, flips (share > 90 deg, ties broken by the median) or sigma (|share of
 #                    errors within the stated local_sigma_deg - 68%|: an honest 1-sigma)
+#   MIN_EVENTS=0.95  a value is eligible only where it scores at least this share of the events
+#                    the grid's first value scores on the fit walkers (a step detector that
+#                    finds fewer steps must not win by scoring only the easy ones)
 #   PLACEMENT=...    --placement for every run (default meta: the placement is given, so the
 #                    fit sees the constant and not the classifier; "auto" to include it)
 #   EXTRA="..."      further eval options for every run
@@ -50,9 +53,9 @@ for v in $grid; do
     exit 1
   }
 done
-python3 - "$flag" "$score" "$tmp" $grid <<'PY'
+python3 - "$flag" "$score" "${MIN_EVENTS:-0.95}" "$tmp" $grid <<'PY'
 import json, math, sys
-flag, score, tmp, grid = sys.argv[1], sys.argv[2], sys.argv[3], sys.argv[4:]
+flag, score, min_events, tmp, grid = sys.argv[1], sys.argv[2], float(sys.argv[3]), sys.argv[4], sys.argv[5:]
 
 def pct(v, p):
     """NumPy's default percentile (linear between closest ranks), as walkcompass eval."""
@@ -90,7 +93,7 @@ def stats(g, placement, walkers):
     if not v:
         return "-"
     flips = 100 * sum(1 for x in v if x > 90) / len(v)
-    text = f"{pct(v, 50):.1f} / {pct(v, 75):.1f} / {pct(v, 90):.1f} ({flips:.1f}%)"
+    text = f"{pct(v, 50):.1f} / {pct(v, 75):.1f} / {pct(v, 90):.1f} ({flips:.1f}%, n {len(v)})"
     if score == "sigma":
         text += f", in 1 sigma {in_sigma(pooled(g, placement, walkers, True)):.1f}%"
     return text
@@ -106,7 +109,9 @@ def cost(g, placement, walkers):
         return abs(in_sigma(pooled(g, placement, walkers, True)) - 68.0)
     return pct(v, 50)
 def best(placement, walkers):
-    scores = [(cost(g, placement, walkers), i, g) for i, g in enumerate(grid)]
+    n0 = len(pooled(grid[0], placement, walkers))
+    scores = [(cost(g, placement, walkers), i, g) for i, g in enumerate(grid)
+              if len(pooled(g, placement, walkers)) >= min_events * n0]
     scores = [s for s in scores if not math.isnan(s[0])]
     return min(scores)[2] if scores else None
 
@@ -124,7 +129,7 @@ for p in placements:
     for w in walkers:
         others = [x for x in walkers if x != w]
         g_oth = best(p, others) if others else None
-        n = len(pooled(grid[0], p, [w]))
+        n = len(pooled(grid[0], p, [w]))  # at the first value
         left = stats(g_oth, p, [w]) if g_oth is not None else "-"
         allv = stats(g_all, p, [w]) if g_all is not None else "-"
         first = stats(grid[0], p, [w])
