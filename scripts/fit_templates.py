@@ -9,8 +9,8 @@ It runs `walkcompass hwa CORPUS/inria-attitude --by-detail --fit-user USER` and 
 kPalm, kPocket (front pocket), kBackPocket, kEar and kSwing tables. USER (default Guillaume: the
 other walker's traces are the check and are never fitted on) is a trace-name prefix; "all" fits
 on every walker's traces (linked under one user name in a temporary folder). --only replaces
-just the tables named (comma-separated). The shipped tables: kEar fitted on all, the others on
-Guillaume with an older heel-strike detector (docs/research/constants-local.md). Leave-one-walker-out:
+just the tables named (comma-separated). The shipped tables are fitted on Guillaume with an
+older heel-strike detector (leave-one-walker-out of each: docs/research/constants-local.md). Leave-one-walker-out:
 fit on each walker, build, and score the other with `walkcompass eval --by-walker`
 (docs/research/constants-local.md, "Leave-one-walker-out")."""
 import json, os, re, subprocess, sys, tempfile

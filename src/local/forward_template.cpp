@@ -27,13 +27,11 @@ namespace {
 // Step-periodic forward-acceleration profiles, 20 bins over the step phase [0, 1) after the heel
 // strike, fitted by `walkcompass hwa` on motion-capture traces (docs/research/human-walk-analysis.md; fit and check:
 // docs/research/constants-local.md), heel strikes anchored on the acceleration along gravity. The pocket has two: a phone in a front pocket and one in a back pocket feel
-// different profiles (`hwa --by-detail`). Zero mean, unit RMS. The ear's is fitted on both
-// walkers (`scripts/fit_templates.py --fit-user all --only kEar`), the others on one: which one
-// and why, leave-one-walker-out, in docs/research/constants-local.md.
+// different profiles (`hwa --by-detail`). Zero mean, unit RMS.
 constexpr double kPalm[] = {-0.281, -0.657, -0.746, -0.887, -1.11, -1.33, -1.46, -1.24, -0.912, -0.414, 0.0145, 0.336, 0.569, 0.871, 1.16, 1.36, 1.47, 1.46, 1.18, 0.61};
 constexpr double kPocket[] = {1.2, 0.149, -0.508, -1.19, -1.74, -1.65, -1.07, -0.842, -0.845, -0.677, -0.328, -0.0418, 0.253, 0.599, 0.882, 1.05, 1.15, 1.2, 1.22, 1.2};  // FrontPocket
 constexpr double kBackPocket[] = {-0.856, -1.53, -1.58, -1.54, -1.22, -1.08, -0.98, -0.389, 0.262, 0.592, 0.759, 0.838, 0.791, 0.674, 0.699, 1.06, 1.33, 1.22, 0.765, 0.202};
-constexpr double kEar[] = {1.76, 0.511, -1.22, -1.94, -1.39, -0.803, -0.706, -0.772, -0.975, -0.914, -0.428, 0.216, 0.62, 0.714, 0.738, 0.829, 0.94, 0.969, 0.852, 1};
+constexpr double kEar[] = {0.684, -0.644, -1.92, -2.25, -1.73, -0.723, 0.167, 0.0429, -0.428, -0.495, -0.0212, 0.491, 0.594, 0.6, 0.67, 0.813, 0.987, 1.04, 1.02, 1.11};
 constexpr double kSwing[] = {0.23, 0.665, 1.69, 2.09, 0.256, -1.92, -2.37, -1.4, -0.432, -0.0191, -0.0301, -0.0831, 0.108, 0.317, 0.605, 0.357, 0.0891, 0.117, 0.11, -0.381};
 
 ForwardTemplate make(const double (&v)[ForwardTemplate::kBins]) {
