@@ -12,7 +12,7 @@ walkers (the numbers compiled into the classifier) and their scores. Python 3 st
 """
 import argparse, csv, math, os, subprocess, sys, glob
 
-FEATURES = ['wander', 'lgh', 'lg', 'lh', 'hv']
+FEATURES = ['wander', 'lgh', 'lg', 'lh', 'hv']  # + 'chord' (may be None)
 MIN_WEIGHT = 2.0       # s, as PlacementClassifier::decide (0.5 window)
 SCREEN_UP = 0.5        # |up_z| above which a stable phone is in the palm (as the C++)
 
@@ -31,6 +31,9 @@ def features(f):
         'hv': math.log(max(f['accel_horizontal_rms'], 0.05) / max(f['accel_vertical_rms'], 0.05)),
         'upz': abs(f['up_z']) / max(n, 1e-9),
         'have_gyro': f['gyro_rms'] > 0.0,
+        # ln of the mean chord between the up vectors at successive heel strikes (a limb is at the
+        # other end of its swing one step later); None before two strikes
+        'chord': math.log(f['step_swing']) if f['step_swing'] > 0.0 else None,
     }
 
 
@@ -52,8 +55,9 @@ def klass(placement):
     return 'stable' if placement in ('palm', 'ear') else placement
 
 
-# The decision (as PlacementClassifier::decide): a limb if the rotation rate across gravity is
-# high (stage 1), then a swinging hand rather than a pocket if the horizontal share of the
+# The decision (as PlacementClassifier::decide): a limb if the rotation rate across gravity or
+# the up vector's chord between successive heel strikes is high, with the screen up the chord
+# alone (stage 1), then a swinging hand rather than a pocket if the horizontal share of the
 # acceleration plus half the up vector's wander is high (stage 2); a phone that is not on a limb
 # is in the palm if its screen faces up, else at the ear (stage 3, not fitted: SCREEN_UP).
 def limb_score(x, th):
@@ -62,7 +66,11 @@ def limb_score(x, th):
         return w
     g = x['lgh'] - th['limb']
     # screen up: a limb must also swing (a hand held in front turns with the body)
-    return min(g, w) if x['upz'] > SCREEN_UP else g
+    g = min(g, w) if x['upz'] > SCREEN_UP else g
+    if x['chord'] is None:
+        return g
+    c = x['chord'] - th['limb_chord']
+    return c if x['upz'] > SCREEN_UP else max(g, c)
 
 
 def swing_score(x):
@@ -93,7 +101,11 @@ def fit(rows):
     swing = _threshold(rows, swing_score, ['pocket'], ['swing'])
     # Without a gyroscope stage 1 takes the wander (ln(1 - |mean up|)).
     wander = _threshold(rows, lambda x: x['wander'], ['stable'], ['pocket', 'swing'])
-    return {'limb': limb, 'swing': swing, 'limb_wander': wander}, None
+    # The chord: palm and ear against the pocket (the population's swinging hand has another
+    # phase of its swing at the heel strikes; on the recorded walks it is above the pocket's).
+    chorded = [r for r in rows if r['x']['chord'] is not None]
+    chord = _threshold(chorded, lambda x: x['chord'], ['stable'], ['pocket'])
+    return {'limb': limb, 'swing': swing, 'limb_wander': wander, 'limb_chord': chord}, None
 
 
 def decide(x, th, _unused=None):
@@ -148,6 +160,8 @@ def show(th, _unused=None):
           f" ({math.exp(th['limb']):.3f} rad/s)")
     print(f"    swing: ln(horizontal / vertical acceleration RMS) + 0.5 ln(1 - |mean up|)"
           f" > {th['swing']:.3f}")
+    print(f"    limb: ln(chord between up at successive heel strikes) > {th['limb_chord']:.3f}"
+          f" ({math.exp(th['limb_chord']):.4f})")
     amp = math.degrees(2.0 * math.sqrt(math.exp(th['limb_wander'])))
     print(f"    limb without a gyroscope: ln(1 - |mean up|) > {th['limb_wander']:.3f}"
           f" (swing amplitude {amp:.1f} deg)")
@@ -168,8 +182,8 @@ def main():
     data = {}
     for name, (dirs, n) in sets.items():
         out = os.path.join(a.out, name + '.csv')
-        subprocess.run([tool, '--remount', str(n), '--remount-seed', '1', '-o', out] + dirs,
-                       check=True)
+        subprocess.run([tool, '--remount', str(n), '--remount-seed', '1', '--frame-free', '-o',
+                        out] + dirs, check=True)
         data[name] = load(out)
     inria = data['inria']
     walkers = sorted({r['walker'] for r in inria})
@@ -179,7 +193,7 @@ def main():
         for r in data['population']:
             r['walker'] = 'population'
         separations(data['population'], 'population')
-    print('\n# The classifier as built (before)')
+    print('\n# The frame-free classifier as built (the estimator\'s decisions)')
     baseline(inria, 'Inria')
     if 'population' in data:
         baseline(data['population'], 'population')

@@ -50,7 +50,8 @@ void PlacementClassifier::update_gyroscope(double t, const Vec3& rate) {
   const double dt = last_gyro_t_ < 0.0 ? 0.0 : std::clamp(t - last_gyro_t_, 0.0, 0.2);
   last_gyro_t_ = t;
   const double yaw = rate.dot(last_up_);
-  if (!have_gyro_) {
+  if (!have_gyro_ || restart_gyro_) {
+    restart_gyro_ = false;
     gyro_ms_ = rate.squaredNorm();
     gyro_vert_ms_ = yaw * yaw;
   }
@@ -71,7 +72,33 @@ void PlacementClassifier::fold_accel_block() noexcept {
     accel_horiz_ms_ += a * (b.horiz2 / b.dt - accel_horiz_ms_);
     f_.weight += b.dt;
   }
+  if (b.dt > 0.0 && s_.frame_free && s_.posture_change_deg > 0.0) {
+    const Vec3 block_up = b.up / b.dt;
+    if (short_up_.isZero()) {
+      short_up_ = block_up;
+    } else {
+      short_up_ += detail::one_minus_exp_neg(b.dt / s_.posture_window) * (block_up - short_up_);
+    }
+    restart_on_posture_change();
+  }
   accel_block_ = {};
+}
+
+// A posture change (docs/research/placement.md, "Current result"): when the one-stride mean
+// of up has left the window mean by more than `posture_change_deg`, the averages restart from the
+// next sample, so that the rotation of the change does not read as a limb's for the windows
+// after it. decide() answers unknown until half a window of the new posture is in.
+void PlacementClassifier::restart_on_posture_change() noexcept {
+  const double n = f_.up.norm() * short_up_.norm();
+  if (n <= 0.0) return;
+  const double cos_limit = std::cos(s_.posture_change_deg * kPi / 180.0);
+  if (f_.up.dot(short_up_) >= cos_limit * n) return;
+  f_.weight = 0.0;  // update_accelerometer takes the next sample as the new averages
+  f_.step_swing = 0.0;
+  have_strike_up_ = false;
+  gyro_weight_ = 0.0;
+  restart_gyro_ = true;
+  gyro_block_ = {};
 }
 
 void PlacementClassifier::fold_gyro_block() noexcept {
@@ -90,12 +117,17 @@ PlacementFeatures PlacementClassifier::features() const noexcept {
   PlacementClassifier c = *this;
   c.fold_accel_block();
   c.fold_gyro_block();
-  PlacementFeatures f = c.f_;
-  f.accel_rms = std::sqrt(c.accel_ms_);
-  f.gyro_rms = c.have_gyro_ ? std::sqrt(c.gyro_ms_) : 0.0;
-  f.gyro_vertical_rms = c.have_gyro_ ? std::sqrt(c.gyro_vert_ms_) : 0.0;
-  f.accel_vertical_rms = std::sqrt(c.accel_vert_ms_);
-  f.accel_horizontal_rms = std::sqrt(c.accel_horiz_ms_);
+  return c.folded_features();
+}
+
+// The features of the samples folded in so far (the open blocks left out).
+PlacementFeatures PlacementClassifier::folded_features() const noexcept {
+  PlacementFeatures f = f_;
+  f.accel_rms = std::sqrt(accel_ms_);
+  f.gyro_rms = have_gyro_ ? std::sqrt(gyro_ms_) : 0.0;
+  f.gyro_vertical_rms = have_gyro_ ? std::sqrt(gyro_vert_ms_) : 0.0;
+  f.accel_vertical_rms = std::sqrt(accel_vert_ms_);
+  f.accel_horizontal_rms = std::sqrt(accel_horiz_ms_);
   return f;
 }
 
@@ -195,6 +227,14 @@ PlacementDecision PlacementClassifier::decide_frame_free(const PlacementFeatures
     // A phone with its screen up that rotates like a limb but does not swing like one is a
     // hand held in front turning with the body (the palm's re-mounts keep the screen up).
     if (screen_up) limb_margin = std::min(limb_margin, wander_margin);
+  }
+  // A limb is at the other end of its swing one heel strike later, whatever its rotation rate
+  // (a back pocket rotates little). With the screen up this alone decides: a hand held in front
+  // that tilts as the walk starts or the arm settles wanders like a thigh over the window but
+  // not from one step to the next.
+  if (s.limb_min_step_chord > 0.0 && f.step_swing > 0.0) {
+    const double chord_margin = std::log(f.step_swing) - std::log(s.limb_min_step_chord);
+    limb_margin = screen_up ? chord_margin : std::max(limb_margin, chord_margin);
   }
   Placement placement = Placement::unknown;
   double margin = 0.0;

@@ -5,6 +5,7 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <map>
 #include <string>
@@ -15,6 +16,14 @@
 
 namespace walkcompass {
 namespace {
+
+// The nearest-centroid rules (PlacementSettings::frame_free off; the frame-free rules are the
+// default and are tested below).
+PlacementSettings mounted() {
+  PlacementSettings s;
+  s.frame_free = false;
+  return s;
+}
 
 // Feature vector with up_z = z, up_y = y (the rest on x), ln(gyro RMS) = lg and
 // ln(accel RMS / peak) = lr. The centroids are of |up_z| and |up_y|.
@@ -42,7 +51,7 @@ PlacementFeatures midpoint(double z0, double y0, double g0, double r0, double z1
 }
 
 TEST(PlacementClassifier, EachCentroidIsItsOwnClassWithHighConfidence) {
-  const PlacementSettings s;
+  const PlacementSettings s = mounted();
   struct Case {
     PlacementFeatures f;
     Placement want;
@@ -62,7 +71,7 @@ TEST(PlacementClassifier, ConfidenceAtACentroidFollowsTheMarginToTheRunnerUp) {
   // confidence = 1 - 2^(-2 * 4.15).
   const double z[4] = {0.087 / 0.099, 0.288 / 0.141, 0.298 / 0.183, 0.377 / 0.130};
   const double margin = std::sqrt(z[0] * z[0] + z[1] * z[1] + z[2] * z[2] + z[3] * z[3]);
-  const auto d = PlacementClassifier::decide(swing(), PlacementSettings{});
+  const auto d = PlacementClassifier::decide(swing(), mounted());
   EXPECT_NEAR(d.confidence, 1.0 - std::pow(2.0, -2.0 * margin), 1e-6);
 }
 
@@ -72,12 +81,12 @@ TEST(PlacementClassifier, ScreenUpLowRotationIsPalm) {
   f.gyro_rms = 0.4;
   f.accel_rms = 1.0;
   f.peak = 2.0;
-  const auto d = PlacementClassifier::decide(f, PlacementSettings{});
+  const auto d = PlacementClassifier::decide(f, mounted());
   EXPECT_EQ(d.placement, Placement::palm);
   EXPECT_GT(d.confidence, 0.9);
   // Screen down is the same feature (|up_z|).
   f.up = -f.up;
-  EXPECT_EQ(PlacementClassifier::decide(f, PlacementSettings{}).placement, Placement::palm);
+  EXPECT_EQ(PlacementClassifier::decide(f, mounted()).placement, Placement::palm);
 }
 
 TEST(PlacementClassifier, UprightPhoneWithStrongRotationIsPocket) {
@@ -86,25 +95,25 @@ TEST(PlacementClassifier, UprightPhoneWithStrongRotationIsPocket) {
   f.gyro_rms = 1.3;
   f.accel_rms = 1.4;
   f.peak = 2.0;
-  const auto d = PlacementClassifier::decide(f, PlacementSettings{});
+  const auto d = PlacementClassifier::decide(f, mounted());
   EXPECT_EQ(d.placement, Placement::pocket);
   EXPECT_GT(d.confidence, 0.5);
   // The same orientation with little rotation and soft impacts is the ear.
   f.gyro_rms = 0.65;
   f.accel_rms = 1.0;
-  EXPECT_EQ(PlacementClassifier::decide(f, PlacementSettings{}).placement, Placement::ear);
+  EXPECT_EQ(PlacementClassifier::decide(f, mounted()).placement, Placement::ear);
 }
 
 TEST(PlacementClassifier, HalfwayBetweenTwoCentroidsHasNoConfidence) {
   // Pocket / swing midpoint: equidistant from both, farther from palm and ear.
   const auto f = midpoint(0.270, 0.927, 0.227, -0.336, 0.183, 0.639, 0.525, -0.713);
-  const auto d = PlacementClassifier::decide(f, PlacementSettings{});
+  const auto d = PlacementClassifier::decide(f, mounted());
   EXPECT_TRUE(d.placement == Placement::pocket || d.placement == Placement::swing);
   EXPECT_LT(d.confidence, 0.01);
   // A quarter of the way from swing towards pocket: swing, with some confidence.
   const auto q = features(0.75 * 0.183 + 0.25 * 0.270, -(0.75 * 0.639 + 0.25 * 0.927),
                           0.75 * 0.525 + 0.25 * 0.227, 0.75 * -0.713 + 0.25 * -0.336);
-  const auto dq = PlacementClassifier::decide(q, PlacementSettings{});
+  const auto dq = PlacementClassifier::decide(q, mounted());
   EXPECT_EQ(dq.placement, Placement::swing);
   EXPECT_GT(dq.confidence, 0.5);
 }
@@ -115,13 +124,13 @@ TEST(PlacementClassifier, APhoneWithItsTopEdgeUpIsNotSwinging) {
   // the runner-up takes it; with the rule off it is swing again.
   PlacementFeatures up = swing();
   up.up.y() = -up.up.y();
-  const auto d = PlacementClassifier::decide(up, PlacementSettings{});
+  const auto d = PlacementClassifier::decide(up, mounted());
   EXPECT_NE(d.placement, Placement::swing);
-  PlacementSettings off;
+  PlacementSettings off = mounted();
   off.swing_max_up_y = 2.0;
   EXPECT_EQ(PlacementClassifier::decide(up, off).placement, Placement::swing);
   // Level or top edge down: swing.
-  EXPECT_EQ(PlacementClassifier::decide(swing(), PlacementSettings{}).placement, Placement::swing);
+  EXPECT_EQ(PlacementClassifier::decide(swing(), mounted()).placement, Placement::swing);
 }
 
 TEST(PlacementClassifier, WithoutGyroscopeTheRotationFeatureIsIgnored) {
@@ -129,20 +138,20 @@ TEST(PlacementClassifier, WithoutGyroscopeTheRotationFeatureIsIgnored) {
   // out rather than read as ln(0.05), 12 spreads below every centroid.
   PlacementFeatures f = palm();
   f.gyro_rms = 0.0;
-  const auto d = PlacementClassifier::decide(f, PlacementSettings{});
+  const auto d = PlacementClassifier::decide(f, mounted());
   EXPECT_EQ(d.placement, Placement::palm);
   EXPECT_GT(d.confidence, 0.9);
   // Pocket orientation and impact ratio without gyroscope: pocket. (Were ln(0.05) used, the
   // pocket would be 17.6 spreads away and the ear, at 14.4, would win.)
   PlacementFeatures p = pocket();
   p.gyro_rms = 0.0;
-  const auto dp = PlacementClassifier::decide(p, PlacementSettings{});
+  const auto dp = PlacementClassifier::decide(p, mounted());
   EXPECT_EQ(dp.placement, Placement::pocket);
   EXPECT_GT(dp.confidence, 0.9);
 }
 
 TEST(PlacementClassifier, ForcedPlacementWinsAndNeedsNoData) {
-  PlacementSettings s;
+  PlacementSettings s = mounted();
   s.forced = Placement::ear;
   const PlacementClassifier c(s);
   const auto d = c.decide();
@@ -156,7 +165,7 @@ TEST(PlacementClassifier, ForcedPlacementWinsAndNeedsNoData) {
 
 TEST(PlacementClassifier, FeaturesFromAStaticScreenUpPhone) {
   // 5 s flat on the palm at 100 Hz: up = +z, gyro RMS 0.4 rad/s, |a| - g = 0.
-  PlacementClassifier c;
+  PlacementClassifier c(mounted());
   for (int k = 0; k <= 500; ++k) {
     const double t = 0.01 * k;
     c.update_accelerometer(t, Vec3(0.0, 0.0, 9.80665), Vec3::UnitZ());
@@ -180,7 +189,7 @@ TEST(PlacementClassifier, BlockAveragesFollowThePerSampleAverages) {
   // block-wise exponential average (PlacementSettings::block, 0.1 s) stays within 0.2% of the
   // per-sample one (block 0; bound: block / window = 2.5%, measured ~0.01%), and the open block
   // counts at once (features()).
-  PlacementSettings per_sample;
+  PlacementSettings per_sample = mounted();
   per_sample.block = 0.0;
   PlacementClassifier blocks, samples(per_sample);
   const auto feed = [&](double t) {
@@ -203,7 +212,7 @@ TEST(PlacementClassifier, BlockAveragesFollowThePerSampleAverages) {
     EXPECT_LT((fb.up - fs.up).norm(), 0.002) << k;
   }
   // Constant input: the same averages either way.
-  PlacementClassifier cb, cs(per_sample);
+  PlacementClassifier cb(mounted()), cs(per_sample);
   for (int k = 0; k <= 300; ++k)
     for (PlacementClassifier* c : {&cb, &cs}) {
       c->update_accelerometer(0.01 * k, Vec3(0.0, 9.0, 4.0), Vec3(0.0, 0.9, 0.4));
@@ -339,6 +348,62 @@ TEST(PlacementFrameFree, ForcedPlacementSkipsTheRules) {
   PlacementClassifier c(s);
   EXPECT_EQ(c.decide().placement, Placement::ear);
   EXPECT_EQ(c.decide().confidence, 1.0);
+}
+
+// A phone held screen up in front for 8 s, raised to the ear in 0.6 s (90 deg about its x axis:
+// the screen then faces the cheek), then held there while the head yaws about gravity. The
+// decision `seconds_after` the raise.
+Placement after_raise_to_ear(double posture_change_deg, double seconds_after) {
+  PlacementSettings s = kFrameFree();
+  s.posture_change_deg = posture_change_deg;
+  PlacementClassifier c(s);
+  const double raise_start = 8.0, raise_time = 0.6, dt = 0.01;
+  const double rate = 0.5 * 3.14159265358979323846 / raise_time;  // rad/s about device x
+  for (double t = 0.0; t < raise_start + raise_time + seconds_after; t += dt) {
+    const double turned = std::clamp((t - raise_start) / raise_time, 0.0, 1.0) * 0.5 *
+                          3.14159265358979323846;
+    const Vec3 up(0.0, std::sin(turned), std::cos(turned));  // device frame
+    const double step = std::sin(2.0 * 3.14159265358979323846 * 1.8 * t);  // 1.8 steps/s
+    c.update_accelerometer(t, (9.80665 + 1.5 * step) * up + 0.8 * step * Vec3::UnitX(), up);
+    const bool raising = t >= raise_start && t < raise_start + raise_time;
+    c.update_gyroscope(t, (raising ? rate : 0.0) * Vec3::UnitX() + 0.5 * step * up);
+  }
+  const PlacementDecision d = c.decide();
+  return d.confidence >= s.min_confidence ? d.placement : Placement::unknown;
+}
+
+TEST(PlacementFrameFree, RaisingThePhoneToTheEarIsNotALimb) {
+  // The posture change restarts the averages: never a limb after the raise, the ear once half a
+  // window of the new posture is in.
+  const PlacementSettings s;
+  for (double after : {0.5, 1.0, 2.0, 2.5, 3.0, 4.0, 6.0, 10.0}) {
+    const Placement p = after_raise_to_ear(s.posture_change_deg, after);
+    EXPECT_TRUE(p == Placement::unknown || p == Placement::ear) << after;
+    if (after >= 4.0) {
+      EXPECT_EQ(p, Placement::ear) << after;
+    }
+  }
+  // Without the restart the raise's rotation reads as a limb's for seconds after it.
+  const Placement p = after_raise_to_ear(0.0, 2.5);
+  EXPECT_TRUE(p == Placement::pocket || p == Placement::swing);
+}
+
+TEST(PlacementFrameFree, ASwingingArmIsNotAPostureChange) {
+  // The up vector swinging +-40 deg at the stride frequency (0.9 Hz) for 30 s: the averages are
+  // never restarted (their weight is the whole walk) and the arm swings.
+  PlacementClassifier c(kFrameFree());
+  for (double t = 0.0; t < 30.0; t += 0.01) {
+    const double phase = 2.0 * 3.14159265358979323846 * 0.9 * t;
+    const double a = 40.0 * kDeg * std::sin(phase);
+    const Vec3 up(0.0, -std::cos(a), std::sin(a));
+    const double step = std::sin(2.0 * phase);
+    c.update_accelerometer(t, (9.80665 + 2.0 * step) * up + 4.0 * std::cos(phase) * Vec3::UnitZ(),
+                           up);
+    c.update_gyroscope(t, 40.0 * kDeg * 2.0 * 3.14159265358979323846 * 0.9 * std::cos(phase) *
+                              Vec3::UnitX());
+  }
+  EXPECT_GT(c.features().weight, 29.0);
+  EXPECT_EQ(c.decide().placement, Placement::swing);
 }
 
 // The placement the classifier gives most of a recording's step events.

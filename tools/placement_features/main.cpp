@@ -2,8 +2,10 @@
 // (one CSV row per event), for the recordings given and optionally each re-mounted, so that
 // scripts/fit_placement.py can fit and score the classifier (docs/research/placement.md).
 //
-//   walkcompass-placement-features [--remount N] [--remount-seed S] -o out.csv DIR...
+//   walkcompass-placement-features [--remount N] [--remount-seed S] [--frame-free] -o out.csv DIR...
 //
+// --frame-free: the estimator runs the frame-free rules (PlacementSettings::frame_free), whose
+// posture-change restart also shapes the features.
 // DIR: trace directories (meta.json + sensor CSVs). Mounts as `walkcompass eval --remount`
 // (the palm's about the screen normal, the others uniform).
 #include <cstdint>
@@ -22,8 +24,11 @@ namespace {
 
 using namespace walkcompass;
 
-void dump(const Trace& trace, const std::string& name, std::size_t mount, std::ostream& out) {
-  Estimator est{EstimatorSettings{}};
+void dump(const Trace& trace, const std::string& name, std::size_t mount, bool frame_free,
+          std::ostream& out) {
+  EstimatorSettings settings;
+  settings.placement.frame_free = frame_free;
+  Estimator est{settings};
   StepEvent e;
   const std::string walker = name.substr(0, name.find('_'));
   std::string detail = trace.meta.placement_detail;  // free text: no commas in a CSV field
@@ -54,6 +59,7 @@ int main(int argc, char** argv) {
   std::size_t remount = 0;
   std::uint64_t seed = 1;
   std::string out_path;
+  bool frame_free = false;
   std::vector<std::string> dirs;
   try {
     for (int i = 1; i < argc; ++i) {
@@ -62,6 +68,8 @@ int main(int argc, char** argv) {
         remount = std::stoul(argv[++i]);
       } else if (a == "--remount-seed" && i + 1 < argc) {
         seed = std::stoull(argv[++i]);
+      } else if (a == "--frame-free") {
+        frame_free = true;
       } else if (a == "-o" && i + 1 < argc) {
         out_path = argv[++i];
       } else {
@@ -73,7 +81,8 @@ int main(int argc, char** argv) {
     return 2;
   }
   if (out_path.empty() || dirs.empty()) {
-    std::cerr << "usage: walkcompass-placement-features [--remount N] [--remount-seed S] -o out.csv DIR...\n";
+    std::cerr << "usage: walkcompass-placement-features [--remount N] [--remount-seed S] "
+                 "[--frame-free] -o out.csv DIR...\n";
     return 2;
   }
   // The same draws as eval --remount.
@@ -94,7 +103,7 @@ int main(int argc, char** argv) {
       name = name.substr(name.find_last_of('/') + 1);
       const auto& qs = eval::mount_kind_of(trace.meta.placement) == eval::MountKind::palm ? palm : any;
       for (std::size_t m = 0; m <= qs.size(); ++m)
-        dump(m == 0 ? trace : eval::remount(trace, qs[m - 1]), name, m, out);
+        dump(m == 0 ? trace : eval::remount(trace, qs[m - 1]), name, m, frame_free, out);
     }
   } catch (const std::exception& ex) {
     std::cerr << "walkcompass-placement-features: " << ex.what() << '\n';

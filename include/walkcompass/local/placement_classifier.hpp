@@ -27,9 +27,10 @@ struct PlacementSettings {
   double swing_max_up_y = 0.3;
   /// false: nearest centroid on the phone's orientation to gravity, gyroscope and impact
   /// energies (fitted on two walkers' grips; wrong on most re-mounted pocket and swing steps).
-  /// true: the frame-free rules below (docs/research/placement.md). Off by default until the
-  /// ear's start-of-walk transient is fixed (called swing while the phone is raised: more ear
-  /// flips).
+  /// true: the frame-free rules below (docs/research/placement.md). Off by default: right on
+  /// more steps in every placement and under every pocket and swing mount, but on the shared
+  /// sets the steps it now calls swing (phones swung in the hand) get the swing rules' sign
+  /// wrong on some walkers, and the heading there gets worse.
   bool frame_free = false;
   // The decision uses only features that a fixed rotation of the phone in its holder leaves
   // unchanged, except the screen's facing, which only tells palm from ear
@@ -41,6 +42,12 @@ struct PlacementSettings {
   /// deg, without a gyroscope: swing amplitude of the device-frame up vector (2 sqrt(1 - |mean
   /// up|)) above which the phone is on a limb.
   double limb_min_swing_deg = 9.4;
+  /// 1 (chord), mean distance between the device-frame up vectors at successive heel strikes
+  /// above which the phone is on a limb, whatever its rotation rate; with the screen up it
+  /// alone decides (0 = not used): a thigh or a swinging arm is at the other end of its swing
+  /// one step later, a hand held in front or the head keeps its orientation (0.15: 8.6 deg; a
+  /// back pocket, which rotates little, moves by 11..16 deg, the palm and the ear by 2..6 deg).
+  double limb_min_step_chord = 0.15;
   /// 1 (ln), on a limb: ln(horizontal / vertical acceleration RMS) + ln(swing amplitude / 2,
   /// rad) above which it swings in the hand rather than sits in a pocket: a swinging hand
   /// travels a wider arc than a thigh and accelerates more across gravity than along it.
@@ -49,6 +56,17 @@ struct PlacementSettings {
   /// palm rather than at the ear (0.5: 60 deg; at the ear the screen faces the cheek, near
   /// vertical; read in the palm it faces up).
   double palm_min_up_z = 0.5;
+  /// s, time constant of the short mean of the device-frame up vector that detects a posture
+  /// change (frame-free rules only): about one stride, over which a limb's swing returns to
+  /// where it was and a change of posture (raising the phone to the ear, putting it away) does
+  /// not.
+  double posture_window = 1.0;
+  /// deg, angle between the short mean up vector and the `window` mean beyond which the phone's
+  /// posture has changed and the averages restart from the next sample (frame-free rules only;
+  /// 0 = never): a single rotation (a phone raised to the ear) would otherwise read as a limb's
+  /// rotation for several windows. A limb swinging +-40 deg moves the one-stride mean by under
+  /// 10 deg; a phone raised from the hand to the ear turns by 60..120 deg.
+  double posture_change_deg = 30.0;
   /// When not unknown, skip the classifier and use this placement (e.g. from meta.json).
   Placement forced = Placement::unknown;
 };
@@ -114,6 +132,8 @@ class PlacementClassifier {
   };
   void fold_accel_block() noexcept;
   void fold_gyro_block() noexcept;
+  void restart_on_posture_change() noexcept;
+  [[nodiscard]] PlacementFeatures folded_features() const noexcept;
 
   PlacementSettings s_;
   PlacementFeatures f_;
@@ -122,6 +142,8 @@ class PlacementClassifier {
   double gyro_ms_ = 0.0, accel_ms_ = 0.0, gyro_weight_ = 0.0;
   double gyro_vert_ms_ = 0.0, accel_vert_ms_ = 0.0, accel_horiz_ms_ = 0.0;
   Vec3 last_up_ = Vec3::UnitZ();    // device frame, unit: the latest accelerometer sample's
+  Vec3 short_up_ = Vec3::Zero();    // device frame: mean up over `posture_window` (zero: none yet)
+  bool restart_gyro_ = false;       // the gyroscope averages start again at the next sample
   Vec3 strike_up_ = Vec3::Zero();   // device frame, unit: up at the previous heel strike
   bool have_strike_up_ = false;
   bool have_gyro_ = false;
