@@ -13,6 +13,7 @@
 #include "walkcompass/estimator.hpp"
 #include "walkcompass/eval/remount.hpp"
 #include "walkcompass/io/trace_io.hpp"
+#include "walkcompass/sim/population.hpp"
 
 namespace walkcompass {
 namespace {
@@ -424,6 +425,36 @@ void expect_same_placement_remounted(const std::string& dir, Placement want) {
   const auto mounts = eval::draw_mounts(6, 3, eval::mount_kind_of(want));
   for (std::size_t m = 0; m < mounts.size(); ++m)
     EXPECT_EQ(majority(eval::remount(trace, mounts[m])), want) << dir << ", mount " << m;
+}
+
+// A simulated population (sim/population.hpp; 4 walkers per placement, seed 1, 20 s walks):
+// the frame-free rules right on 90% of the palm's, pocket's and ear's step events after the
+// first decision, and of the
+// swinging hand's where the arm swings by 20 deg or more (a smaller swing, e.g. 15 deg with the
+// elbow bent 60 deg, is called pocket: docs/research/placement.md, "Small arm swings").
+TEST(PlacementFrameFreePopulation, RightOnMostStepsPerPlacement) {
+  sim::SimSettings base;
+  base.path = sim::parse_path("stand:1,walk:20,stand:1", 0.0);
+  std::map<Placement, std::pair<int, int>> right;  // placement: (events, right)
+  int swing_walkers = 0;
+  for (const auto& m : sim::draw_population(base, 16, 1)) {
+    if (m.settings.placement == Placement::swing && m.settings.arm_swing_deg < 20.0) continue;
+    swing_walkers += m.settings.placement == Placement::swing;
+    const Trace t = sim::simulate(m.settings);
+    EstimatorSettings s;
+    s.placement.frame_free = true;
+    for (const StepEvent& e : run_estimator(t, s)) {
+      if (e.t < 4.0) continue;  // 1 s standing, then half a window to the first decision
+      auto& [n, k] = right[t.meta.placement];
+      ++n;
+      k += e.placement == t.meta.placement;
+    }
+  }
+  EXPECT_GE(swing_walkers, 1);
+  ASSERT_EQ(right.size(), 4U);
+  for (const auto& [p, nk] : right)
+    EXPECT_GE(double(nk.second) / std::max(nk.first, 1), 0.9)
+        << to_string(p) << ": " << nk.second << " of " << nk.first;
 }
 
 TEST(PlacementFrameFreeRemount, TheFixturesPalmStaysPalm) {
