@@ -206,28 +206,29 @@ PlacementDecision PlacementClassifier::decide_mounted(const PlacementFeatures& f
 
 PlacementDecision PlacementClassifier::decide_frame_free(const PlacementFeatures& f,
                                                          const PlacementSettings& s) {
-  // Three stages (docs/research/placement.md): on a limb or not (rotation across gravity, or
-  // without a gyroscope the up vector's swing amplitude); on a limb, swinging hand or pocket;
-  // off the limbs, palm or ear by the screen's facing. Every feature but the last is unchanged
-  // by a fixed rotation of the device frame. Confidence from the deciding stage's margin.
+  // Three stages (docs/research/placement.md): on a limb or not (rotation across gravity, the
+  // up vector's chord between heel strikes); on a limb, swinging hand or pocket; off the limbs,
+  // palm or ear by the screen's facing. Every feature but the last is unchanged by a fixed
+  // rotation of the device frame. Confidence from the deciding stage's margin.
+  // Without a gyroscope the attitude's up vector is the low-passed accelerometer and does not
+  // follow a limb's swing (oxford-steps: a swinging arm's and a pocket's amplitude 6 deg, as in
+  // the palm), so these rules cannot see a limb: the nearest-centroid rules decide.
+  if (f.gyro_rms <= 0.0) return decide_mounted(f, s);
   const double up_len = std::max(f.up.norm(), 1e-9);
   const double wander = std::max(1.0 - up_len, 1e-4);     // 1 - |mean up|
   const double swing_rad = 2.0 * std::sqrt(wander);       // rad, the up vector's swing amplitude
-  const bool have_gyro = f.gyro_rms > 0.0;
   const double up_z = std::abs(f.up.z()) / up_len;
   const bool screen_up = up_z > s.palm_min_up_z;
   // ln(1 - |mean up|) against its value at the threshold amplitude: 1 - |mean up| = (a / 2)^2.
   const double t = 0.5 * s.limb_min_swing_deg * kPi / 180.0;
   const double wander_margin = std::log(wander) - std::log(t * t);
-  double limb_margin = wander_margin;  // ln units, > 0: on a limb
-  if (have_gyro) {
-    const double across = std::sqrt(
-        std::max(f.gyro_rms * f.gyro_rms - f.gyro_vertical_rms * f.gyro_vertical_rms, 0.0));
-    limb_margin = std::log(std::max(across, 0.05)) - std::log(s.limb_min_rotation);
-    // A phone with its screen up that rotates like a limb but does not swing like one is a
-    // hand held in front turning with the body (the palm's re-mounts keep the screen up).
-    if (screen_up) limb_margin = std::min(limb_margin, wander_margin);
-  }
+  const double across = std::sqrt(
+      std::max(f.gyro_rms * f.gyro_rms - f.gyro_vertical_rms * f.gyro_vertical_rms, 0.0));
+  // ln units, > 0: on a limb.
+  double limb_margin = std::log(std::max(across, 0.05)) - std::log(s.limb_min_rotation);
+  // A phone with its screen up that rotates like a limb but does not swing like one is a hand
+  // held in front turning with the body (the palm's re-mounts keep the screen up).
+  if (screen_up) limb_margin = std::min(limb_margin, wander_margin);
   // A limb is at the other end of its swing one heel strike later, whatever its rotation rate
   // (a back pocket rotates little). With the screen up this alone decides: a hand held in front
   // that tilts as the walk starts or the arm settles wanders like a thigh over the window but

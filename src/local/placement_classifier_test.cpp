@@ -316,12 +316,24 @@ TEST(PlacementFrameFree, LimbDecisionsDoNotDependOnTheMount) {
   }
 }
 
-TEST(PlacementFrameFree, WithoutGyroscopeTheSwingAmplitudeDecidesTheLimb) {
-  PlacementFeatures p = pocket(), e = ear();
-  p.gyro_rms = p.gyro_vertical_rms = 0.0;
-  e.gyro_rms = e.gyro_vertical_rms = 0.0;
-  EXPECT_EQ(PlacementClassifier::decide(p, kFrameFree()).placement, Placement::pocket);
-  EXPECT_EQ(PlacementClassifier::decide(e, kFrameFree()).placement, Placement::ear);
+TEST(PlacementFrameFree, WithoutGyroscopeTheNearestCentroidRulesDecide) {
+  // Without a gyroscope the up vector does not follow a limb: the frame-free rules hand over.
+  PlacementSettings mounted = kFrameFree();
+  mounted.frame_free = false;
+  for (PlacementFeatures f : {palm(), ear(), pocket(), swing()}) {
+    f.gyro_rms = f.gyro_vertical_rms = 0.0;
+    f.peak = 2.0;
+    f.accel_rms = 1.0;
+    const PlacementDecision a = PlacementClassifier::decide(f, kFrameFree());
+    const PlacementDecision b = PlacementClassifier::decide(f, mounted);
+    EXPECT_EQ(a.placement, b.placement);
+    EXPECT_EQ(a.confidence, b.confidence);
+  }
+  // With one the frame-free rules decide: the swing's features are not the centroids' swing.
+  PlacementFeatures g = swing();
+  g.peak = 2.0;
+  g.accel_rms = 1.0;
+  EXPECT_EQ(PlacementClassifier::decide(g, kFrameFree()).placement, Placement::swing);
 }
 
 TEST(PlacementFrameFree, StreamedFeaturesAreLengthsOfTheSamples) {

@@ -39,8 +39,10 @@ struct PlacementSettings {
   /// swinging hand): a limb pitches at every stride, a hand held in front or the head mostly
   /// turns with the body, about gravity.
   double limb_min_rotation = 0.604;
-  /// deg, without a gyroscope: swing amplitude of the device-frame up vector (2 sqrt(1 - |mean
-  /// up|)) above which the phone is on a limb.
+  /// deg, swing amplitude of the device-frame up vector (2 sqrt(1 - |mean up|)) that a phone with
+  /// its screen up must also reach to be on a limb before two heel strikes give the step chord.
+  /// Without a gyroscope the frame-free rules hand over to the nearest centroid (the up vector
+  /// is then the low-passed accelerometer and does not follow a limb).
   double limb_min_swing_deg = 9.4;
   /// 1 (chord), mean distance between the device-frame up vectors at successive heel strikes
   /// above which the phone is on a limb, whatever its rotation rate; with the screen up it
