@@ -6,6 +6,7 @@
 #include <vector>
 
 #include "walkcompass/local/placement_classifier.hpp"
+#include "walkcompass/sensor_health.hpp"
 #include "walkcompass/settings.hpp"
 #include "walkcompass/step_event.hpp"
 #include "walkcompass/step_observer.hpp"
@@ -53,6 +54,12 @@ class Estimator {
   [[nodiscard]] std::size_t saturated_samples() const noexcept;
   [[nodiscard]] std::size_t implausible_samples() const noexcept;
   [[nodiscard]] double last_gap_length() const noexcept;
+  /// What the stream health found so far (SensorStatus bits, sensor_health.hpp) and its state.
+  [[nodiscard]] std::uint32_t sensor_status() const noexcept;
+  [[nodiscard]] const StreamHealth& stream_health() const noexcept;
+  /// Samples used although HealthSettings::late_s or more behind another sensor's newest; the
+  /// steps around them carry kStepLateSamples.
+  [[nodiscard]] std::size_t late_samples() const noexcept;
   /// Accelerometer samples that left the fixed history early (rate above 500 Hz).
   [[nodiscard]] std::size_t dropped_samples() const noexcept;
   /// Events dropped because more than 512 waited unpolled.

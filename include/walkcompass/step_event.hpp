@@ -34,6 +34,21 @@ enum StepFlags : std::uint32_t {
   /// heading sigma (or local sigma without a heading) above
   /// HealthSettings::low_confidence_sigma_deg: a direction a user should not trust
   kStepLowConfidence = 1u << 10,
+  /// a sensor stream stopped or ran below HealthSettings::min_rate_hz within the stride: the
+  /// degraded mode that fits (a gyroscope's: kStepNoGyroscope too) (docs/bad-input.md,
+  /// "Sensor health")
+  kStepStreamDegraded = 1u << 11,
+  /// samples arrived HealthSettings::late_s or more behind another sensor's within the stride:
+  /// the estimator used the others without them
+  kStepLateSamples = 1u << 12,
+  /// a sensor's readings were in other units (accelerometer in g, gyroscope in deg/s,
+  /// magnetometer in nT or gauss), decided
+  /// from the data and rescaled; the state restarted at the decision
+  kStepUnitsRescaled = 1u << 13,
+  /// the magnetometer is implausible (zero, stuck, or a field magnitude not the Earth's): no
+  /// compass or heading from it
+  kStepNoCompass = 1u << 14,
+  // 1u << 15: reserved for sensor health
 };
 
 /// One detected heel strike and the walking direction estimated for it.

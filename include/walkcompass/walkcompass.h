@@ -51,7 +51,7 @@ extern "C" {
 #endif
 
 /** Version of this interface (bumped when a struct layout or a signature changes). */
-#define WC_API_VERSION 6
+#define WC_API_VERSION 7
 
 /** Result of every call that can fail. WC_OK is 0; every error is negative. */
 typedef enum wc_status {
@@ -114,7 +114,41 @@ enum {
   WC_FLAG_SATURATED = 1u << 9,
   /** the direction's sigma (heading_sigma_deg, or local_sigma_deg without a heading) is above
    * 45 deg: do not trust it. Since WC_API_VERSION 6. */
-  WC_FLAG_LOW_CONFIDENCE = 1u << 10
+  WC_FLAG_LOW_CONFIDENCE = 1u << 10,
+  /** a sensor stream stopped or ran below 20 Hz within the stride (wc_sensor_status): the
+   * degraded mode that fits (a gyroscope's also sets WC_FLAG_NO_GYROSCOPE: attitude from the
+   * accelerometer alone, heading from the compass). Since WC_API_VERSION 7. */
+  WC_FLAG_STREAM_DEGRADED = 1u << 11,
+  /** samples arrived 0.1 s or more behind another sensor's within the stride (wc_late_samples):
+   * the estimate there used the other sensors without them. Since WC_API_VERSION 7. */
+  WC_FLAG_LATE_SAMPLES = 1u << 12,
+  /** readings were in other units (accelerometer in g, gyroscope in deg/s, magnetometer in nT
+   * or gauss), decided from the
+   * data and rescaled; the state restarted at the decision. Since WC_API_VERSION 7. */
+  WC_FLAG_UNITS_RESCALED = 1u << 13,
+  /** the magnetometer is implausible (zero, stuck for 3 s, or a field magnitude not in uT nor
+   * nT nor gauss; in nT or gauss until that is decided):
+   * no compass or heading from it. Since WC_API_VERSION 7. */
+  WC_FLAG_NO_COMPASS = 1u << 14
+  /* 1u << 15: reserved for sensor health */
+};
+
+/** Bits of wc_sensor_status(): what the sensor-health checks found so far (each bit, once set,
+ * stays set until wc_reset). Since WC_API_VERSION 7. docs/bad-input.md, "Sensor health". */
+enum {
+  WC_SENSOR_OK = 0,
+  WC_SENSOR_ACCEL_IN_G = 1u << 0,         /**< accelerometer in g: rescaled to m/s^2 */
+  WC_SENSOR_ACCEL_NO_GRAVITY = 1u << 1,   /**< accelerometer without gravity: pass the raw one */
+  WC_SENSOR_GYRO_IN_DEGREES = 1u << 2,    /**< gyroscope in deg/s: rescaled to rad/s */
+  WC_SENSOR_ACCEL_STOPPED = 1u << 3,      /**< accelerometer silent > gap_reset_s while others went on */
+  WC_SENSOR_GYRO_STOPPED = 1u << 4,       /**< gyroscope silent > gap_reset_s: degraded mode */
+  WC_SENSOR_MAG_STOPPED = 1u << 5,        /**< magnetometer silent > gap_reset_s */
+  WC_SENSOR_ACCEL_STARVED = 1u << 6,      /**< accelerometer below 20 Hz */
+  WC_SENSOR_GYRO_STARVED = 1u << 7,       /**< gyroscope below 20 Hz: degraded mode */
+  WC_SENSOR_MAG_IMPLAUSIBLE = 1u << 8,    /**< field zero, stuck or not in uT: no compass */
+  WC_SENSOR_LATE_SAMPLES = 1u << 9,       /**< samples pushed 0.1 s or more late (wc_late_samples) */
+  WC_SENSOR_ACCEL_SATURATED = 1u << 10,   /**< accelerometer clipped (wc_saturated_samples) */
+  WC_SENSOR_MAG_RESCALED = 1u << 11       /**< magnetometer in nT or gauss: rescaled to uT */
 };
 
 /** The main tunable constants. Always start from wc_settings_default(). */
@@ -218,15 +252,27 @@ WC_API uint64_t wc_rejected_samples(const wc_estimator* h);
  * after every push. 0 for NULL; cleared by wc_reset. */
 WC_API uint64_t wc_dropped_events(const wc_estimator* h);
 
-/** Samples used although pushed more than 0.1 s after a newer sample of another sensor (e.g. a
+/** Samples used although pushed 0.1 s or more after a newer sample of another sensor (e.g. a
  * gyroscope delivered late in batches): the estimate around them lags, so push every sensor as
- * it arrives, in time order. 0 for NULL; cleared by wc_reset. */
+ * it arrives, in time order. The steps around them carry WC_FLAG_LATE_SAMPLES (since
+ * WC_API_VERSION 7) and wc_sensor_status() has WC_SENSOR_LATE_SAMPLES. 0 for NULL; cleared by
+ * wc_reset. */
 WC_API uint64_t wc_late_samples(const wc_estimator* h);
 
 /** Accelerometer samples clipped at the sensor's range or beyond a body's acceleration (8 g)
  * so far; the steps around them carry WC_FLAG_SATURATED. 0 for NULL; cleared by wc_reset. Since
  * WC_API_VERSION 6. */
 WC_API uint64_t wc_saturated_samples(const wc_estimator* h);
+
+/** What the sensor-health checks found so far: a WC_SENSOR_* bit set (0 for NULL: nothing
+ * found, or no handle). Every bit also has its sentence: wc_sensor_status_message(). A push
+ * still returns WC_OK for such samples (they are used, rescaled or set aside as the bit says):
+ * read this after a recording, or periodically. Cleared by wc_reset. Since WC_API_VERSION 7. */
+WC_API uint32_t wc_sensor_status(const wc_estimator* h);
+
+/** A static English sentence for one WC_SENSOR_* bit ("" for 0, several bits or an unknown
+ * one; never NULL). Since WC_API_VERSION 7. */
+WC_API const char* wc_sensor_status_message(uint32_t bit);
 
 /** A static English description of a status code (never NULL). */
 WC_API const char* wc_status_message(wc_status status);

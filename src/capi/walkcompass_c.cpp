@@ -17,23 +17,34 @@ static_assert(std::uint32_t{WC_FLAG_WEAK} == std::uint32_t{walkcompass::kStepWea
 static_assert(std::uint32_t{WC_FLAG_OFF_PHONE_AXIS} == std::uint32_t{walkcompass::kStepOffPhoneAxis});
 static_assert(std::uint32_t{WC_FLAG_SATURATED} == std::uint32_t{walkcompass::kStepSaturated});
 static_assert(std::uint32_t{WC_FLAG_LOW_CONFIDENCE} == std::uint32_t{walkcompass::kStepLowConfidence});
+static_assert(std::uint32_t{WC_FLAG_STREAM_DEGRADED} == std::uint32_t{walkcompass::kStepStreamDegraded});
+static_assert(std::uint32_t{WC_FLAG_LATE_SAMPLES} == std::uint32_t{walkcompass::kStepLateSamples});
+static_assert(std::uint32_t{WC_FLAG_UNITS_RESCALED} == std::uint32_t{walkcompass::kStepUnitsRescaled});
+static_assert(std::uint32_t{WC_FLAG_NO_COMPASS} == std::uint32_t{walkcompass::kStepNoCompass});
+// The sensor-status bits are the core's SensorStatus, bit for bit.
+static_assert(std::uint32_t{WC_SENSOR_ACCEL_IN_G} == std::uint32_t{walkcompass::kSensorAccelInG});
+static_assert(std::uint32_t{WC_SENSOR_ACCEL_NO_GRAVITY} == std::uint32_t{walkcompass::kSensorAccelNoGravity});
+static_assert(std::uint32_t{WC_SENSOR_GYRO_IN_DEGREES} == std::uint32_t{walkcompass::kSensorGyroInDegrees});
+static_assert(std::uint32_t{WC_SENSOR_ACCEL_STOPPED} == std::uint32_t{walkcompass::kSensorAccelStopped});
+static_assert(std::uint32_t{WC_SENSOR_GYRO_STOPPED} == std::uint32_t{walkcompass::kSensorGyroStopped});
+static_assert(std::uint32_t{WC_SENSOR_MAG_STOPPED} == std::uint32_t{walkcompass::kSensorMagStopped});
+static_assert(std::uint32_t{WC_SENSOR_ACCEL_STARVED} == std::uint32_t{walkcompass::kSensorAccelStarved});
+static_assert(std::uint32_t{WC_SENSOR_GYRO_STARVED} == std::uint32_t{walkcompass::kSensorGyroStarved});
+static_assert(std::uint32_t{WC_SENSOR_MAG_IMPLAUSIBLE} == std::uint32_t{walkcompass::kSensorMagImplausible});
+static_assert(std::uint32_t{WC_SENSOR_LATE_SAMPLES} == std::uint32_t{walkcompass::kSensorLateSamples});
+static_assert(std::uint32_t{WC_SENSOR_ACCEL_SATURATED} == std::uint32_t{walkcompass::kSensorAccelSaturated});
+static_assert(std::uint32_t{WC_SENSOR_MAG_RESCALED} == std::uint32_t{walkcompass::kSensorMagRescaled});
+static_assert(walkcompass::kSensorStatusBits == 12);
 
 struct wc_estimator {
   explicit wc_estimator(const walkcompass::EstimatorSettings& s) : est(s) {}
   walkcompass::Estimator est;
   std::string last_error;
   std::uint64_t invalid = 0;  // samples refused here as not finite (the estimator never saw them)
-  std::uint64_t late = 0;     // samples used although older than another sensor's newest
-  double newest_t = -1e300;   // s, the newest sample time pushed, any sensor
   walkcompass::StepEvent scratch;  // reused by wc_poll (no StepEvent built per call)
 };
 
 namespace {
-
-/// s: a sample more than this behind the newest sample of any sensor is late (wc_late_samples).
-/// The estimator uses samples in the order they are pushed: a gyroscope delivered 0.2 s late
-/// turns the attitude late and the heading with it.
-constexpr double kLateS = 0.1;
 
 using walkcompass::EstimatorSettings;
 using walkcompass::Placement;
@@ -80,8 +91,6 @@ wc_status push(wc_estimator* h, walkcompass::SensorKind kind, double t, double x
     if (h->est.rejected_samples() != before)
       return fail(h, WC_ERR_OUT_OF_ORDER,
                   "sample older than the previous one of the same sensor: ignored");
-    if (t < h->newest_t - kLateS) ++h->late;
-    if (t > h->newest_t) h->newest_t = t;
     return ok(h);
   } catch (const std::bad_alloc&) {
     return fail(h, WC_ERR_OUT_OF_MEMORY, nullptr);
@@ -219,8 +228,6 @@ wc_status wc_reset(wc_estimator* h) {
   try {
     h->est.reset();
     h->invalid = 0;
-    h->late = 0;
-    h->newest_t = -1e300;
     return ok(h);
   } catch (const std::bad_alloc&) {
     return fail(h, WC_ERR_OUT_OF_MEMORY, nullptr);
@@ -239,7 +246,17 @@ uint64_t wc_dropped_events(const wc_estimator* h) {
   return h ? static_cast<uint64_t>(h->est.dropped_events()) : 0;
 }
 
-uint64_t wc_late_samples(const wc_estimator* h) { return h ? h->late : 0; }
+// Late: HealthSettings::late_s (0.1 s) behind another sensor's newest; the estimator uses
+// samples in the order they are pushed, so a gyroscope delivered late turns the attitude late.
+uint64_t wc_late_samples(const wc_estimator* h) {
+  return h ? static_cast<uint64_t>(h->est.late_samples()) : 0;
+}
+
+uint32_t wc_sensor_status(const wc_estimator* h) { return h ? h->est.sensor_status() : 0; }
+
+const char* wc_sensor_status_message(uint32_t bit) {
+  return walkcompass::sensor_status_message(bit);
+}
 
 uint64_t wc_saturated_samples(const wc_estimator* h) {
   return h ? static_cast<uint64_t>(h->est.saturated_samples()) : 0;

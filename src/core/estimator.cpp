@@ -96,6 +96,7 @@ struct Estimator::Impl {
         detector(s.steps),
         classifier(s.placement),
         accel_health(s.health),
+        stream_health(s.health, s.gap_reset, s.global.reference_field_ut),
         filter(s.local),
         global(s.global),
         buffer(history_capacity(s.history)),
@@ -110,6 +111,8 @@ struct Estimator::Impl {
   StepDetector detector;
   PlacementClassifier classifier;
   AccelerometerHealth accel_health;  // saturation and implausible readings (sensor_health.hpp)
+  StreamHealth stream_health;  // stopped, starved, late, units (sensor_health.hpp)
+  bool gyro_degraded = false;  // the gyroscope stopped or starved: degraded mode until it is back
   Vec3 last_plausible_accel = Vec3(0.0, 0.0, kGravity);  // m/s^2, what replaces an implausible one
   LegAssigner legs;
   StrideDirectionFilter filter;
@@ -131,6 +134,10 @@ struct Estimator::Impl {
     std::uint64_t strikes = 0;       // heel strikes since the last reset
     double last_dropped_t = -1e300;  // s, newest history sample dropped early
     double last_saturated_t = -1e300;  // s, newest clipped or implausible accelerometer sample
+    // s, newest sample seen while the gyroscope / any stream was unusable, that a late sample
+    // arrived behind, or that the magnetometer was implausible (StreamHealth)
+    double last_gyro_degraded_t = -1e300, last_degraded_t = -1e300, last_late_t = -1e300,
+           last_mag_bad_t = -1e300;
   };
   WalkState walk_state;
 
@@ -150,6 +157,12 @@ struct Estimator::Impl {
     ++gap_resets;
     last_gap_t = t;
     last_gap_length = gap;
+    restart();
+    gap_flag = true;
+  }
+
+  // Forgets the walk (each stage resets itself): after a gap, or when a unit was decided.
+  void restart() {
     // Without samples the attitude was not followed either: level it again from the next
     // accelerometer sample (the gyroscope's own timing restarts with it).
     attitude.reset();
@@ -160,7 +173,6 @@ struct Estimator::Impl {
     buffer.clear();
     pending.clear();
     walk_state = WalkState{};
-    gap_flag = true;
   }
 
   Placement current_placement() const {
@@ -188,6 +200,15 @@ struct Estimator::Impl {
       ++rejected;
       return;
     }
+    // Stream health (sensor_health.hpp, docs/bad-input.md): units decided from the data,
+    // stopped and starved streams, late samples.
+    const StreamHealth::Verdict hv = stream_health.update(s.kind, s.t, s.v);
+    if (hv.late) walk_state.last_late_t = last_t;
+    if (hv.units_decided) {  // what came before was read in the wrong unit
+      restart();
+      classifier.reset();
+    }
+    const Vec3 v = hv.scale == 1.0 ? s.v : Vec3(s.v * hv.scale);
     // A gap resets once: the other sensors' samples after the same hole find the state already
     // reset while they were silent.
     if (last_sensor_t[k] > -1e299 && s.t - last_sensor_t[k] > settings.gap_reset &&
@@ -195,21 +216,35 @@ struct Estimator::Impl {
       soft_reset(s.t, s.t - last_sensor_t[k]);
     last_sensor_t[k] = s.t;
     last_t = std::max(last_t, s.t);
+    // Degraded mode while the gyroscope stopped or starves: the attitude follows the
+    // accelerometer alone, and north is found again when the gyroscope is back.
+    if (have_gyro && !gyro_degraded && !stream_health.gyro_usable()) {
+      gyro_degraded = true;
+      attitude.reset();
+    } else if (gyro_degraded && stream_health.gyro_usable()) {
+      gyro_degraded = false;
+      global.reset();
+    }
+    if (gyro_degraded) walk_state.last_gyro_degraded_t = s.t;
+    if (gyro_degraded || !stream_health.accel_usable()) walk_state.last_degraded_t = s.t;
     switch (s.kind) {
       case SensorKind::gyroscope:
         have_gyro = true;
-        attitude.update_gyroscope(s.t, s.v);
-        classifier.update_gyroscope(s.t, s.v);
+        if (!gyro_degraded) attitude.update_gyroscope(s.t, v);
+        classifier.update_gyroscope(s.t, v);
         break;
       case SensorKind::magnetometer:
-        // North in the levelled frame (global direction, paper section 4.3).
-        if (attitude.initialised()) {
-          global.update_magnetometer(s.t, s.v, attitude.orientation());
+        // North in the levelled frame (global direction, paper section 4.3); none from a field
+        // that is not the Earth's.
+        if (!stream_health.mag_usable()) {
+          walk_state.last_mag_bad_t = s.t;
+        } else if (attitude.initialised()) {
+          global.update_magnetometer(s.t, v, attitude.orientation());
           have_mag = true;
         }
         break;
       case SensorKind::accelerometer:
-        on_accelerometer(s.t, checked_accelerometer(s.t, s.v));
+        on_accelerometer(s.t, checked_accelerometer(s.t, v));
         break;
     }
   }
@@ -302,6 +337,14 @@ struct Estimator::Impl {
     }
     if (walk_state.last_dropped_t >= lo) e.flags |= kStepIncomplete;  // samples lost to a too-fast stream
     if (walk_state.last_saturated_t >= lo) e.flags |= kStepSaturated;
+    const bool gyro_degraded_here = walk_state.last_gyro_degraded_t >= lo;
+    if (gyro_degraded_here) e.flags |= kStepNoGyroscope;
+    if (walk_state.last_degraded_t >= lo) e.flags |= kStepStreamDegraded;
+    if (walk_state.last_late_t >= lo) e.flags |= kStepLateSamples;
+    if (stream_health.status() & (kSensorAccelInG | kSensorGyroInDegrees | kSensorMagRescaled))
+      e.flags |= kStepUnitsRescaled;
+    const bool no_compass = walk_state.last_mag_bad_t >= lo || !stream_health.mag_usable();
+    if (no_compass) e.flags |= kStepNoCompass;
     std::optional<Quat> stride_rotation;  // the re-levelling of the window's accelerations
     const AccelLevelling* levelling = nullptr;  // or null: rotated into a copy (or none)
     if (settings.local.relevel_stride && period > 0.0) {
@@ -327,7 +370,7 @@ struct Estimator::Impl {
     e.flags |= est.flags;
     e.local = est.local;
     e.local_sigma_deg = est.sigma_deg;
-    if (e.local && have_mag) attach_heading(e, q_at_t);
+    if (e.local && have_mag && !no_compass) attach_heading(e, q_at_t, !have_gyro || gyro_degraded_here);
     if (const auto sigma = e.heading_sigma_deg ? e.heading_sigma_deg : e.local_sigma_deg;
         sigma && *sigma > settings.health.low_confidence_sigma_deg)
       e.flags |= kStepLowConfidence;
@@ -335,7 +378,7 @@ struct Estimator::Impl {
     if (out.push_back(e)) ++dropped_events;
   }
 
-  void attach_heading(StepEvent& e, const Quat& q_at_t) {
+  void attach_heading(StepEvent& e, const Quat& q_at_t, bool no_gyroscope) {
     Vec3 walk = q_at_t * *e.local;
     walk.z() = 0.0;
     if (walk.norm() < 1e-9) return;
@@ -343,7 +386,7 @@ struct Estimator::Impl {
     global.update_step(e.t, walk, q_at_t);
     auto h = global.heading(e.t, walk, q_at_t, e.local_sigma_deg, e.placement);
     if (!h) return;
-    if (!have_gyro) without_gyroscope(*h, walk, q_at_t, e.local_sigma_deg);
+    if (no_gyroscope) without_gyroscope(*h, walk, q_at_t, e.local_sigma_deg);
     apply_heading(e, *h);
   }
 
@@ -408,6 +451,14 @@ std::size_t Estimator::saturated_samples() const noexcept {
 std::size_t Estimator::implausible_samples() const noexcept {
   return impl_->accel_health.implausible();
 }
+std::uint32_t Estimator::sensor_status() const noexcept {
+  std::uint32_t s = impl_->stream_health.status();
+  if (impl_->accel_health.saturated() + impl_->accel_health.implausible() > 0)
+    s |= kSensorAccelSaturated;
+  return s;
+}
+const StreamHealth& Estimator::stream_health() const noexcept { return impl_->stream_health; }
+std::size_t Estimator::late_samples() const noexcept { return impl_->stream_health.late_samples(); }
 double Estimator::last_gap_t() const noexcept { return impl_->last_gap_t; }
 double Estimator::last_gap_length() const noexcept { return impl_->last_gap_length; }
 const EstimatorSettings& Estimator::settings() const noexcept { return impl_->settings; }

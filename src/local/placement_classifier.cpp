@@ -25,7 +25,7 @@ void PlacementClassifier::reset() { *this = PlacementClassifier(s_); }
 // alike instead of by up to exp(block / window) apart.
 void PlacementClassifier::update_accelerometer(double t, const Vec3& specific_force,
                                                const Vec3& up) {
-  const double dt = last_accel_t_ < 0.0 ? 0.0 : std::clamp(t - last_accel_t_, 0.0, 0.2);
+  const double dt = last_accel_t_ <= -1e300 ? 0.0 : std::clamp(t - last_accel_t_, 0.0, 0.2);
   last_accel_t_ = t;
   const double dev = specific_force.norm() - kGravity;
   const double along = specific_force.dot(up);
@@ -47,7 +47,7 @@ void PlacementClassifier::update_accelerometer(double t, const Vec3& specific_fo
 }
 
 void PlacementClassifier::update_gyroscope(double t, const Vec3& rate) {
-  const double dt = last_gyro_t_ < 0.0 ? 0.0 : std::clamp(t - last_gyro_t_, 0.0, 0.2);
+  const double dt = last_gyro_t_ <= -1e300 ? 0.0 : std::clamp(t - last_gyro_t_, 0.0, 0.2);
   last_gyro_t_ = t;
   const double yaw = rate.dot(last_up_);
   if (!have_gyro_) {

@@ -13,6 +13,8 @@
 #include "commands.hpp"
 #include "options.hpp"
 #include "walkcompass/io/recording.hpp"
+#include "walkcompass/sensor_health.hpp"
+#include "walkcompass/settings.hpp"
 
 namespace walkcompass::cli {
 namespace {
@@ -198,6 +200,14 @@ void print_sensor(std::ostream& o, const char* name, const std::vector<SensorSam
     << num(quantile(norms, 0.95), 2) << ")\n";
 }
 
+// The streaming core's stream health over the whole recording (its samples merged in time order).
+StreamHealth stream_health(const Trace& tr) {
+  const EstimatorSettings settings;
+  StreamHealth health(settings.health, settings.gap_reset, 0.0);
+  for_each_merged(tr, [&](const SensorSample& s) { health.update(s.kind, s.t, s.v); });
+  return health;
+}
+
 std::vector<std::string> suspicious(const Trace& tr) {
   std::vector<std::string> out;
   const char* axes = "xyz";
@@ -234,12 +244,6 @@ std::vector<std::string> suspicious(const Trace& tr) {
                   num(rest.gyro_mean.y(), 3) + ", " + num(rest.gyro_mean.z(), 3) +
                   "]): not bias-corrected?");
   }
-  if (!tr.gyroscope.empty()) {
-    std::vector<double> gn;
-    for (const auto& s : tr.gyroscope) gn.push_back(s.v.norm());
-    const double p95 = quantile(gn, 0.95);
-    if (p95 > 30.0) out.push_back("gyroscope p95 norm " + num(p95, 1) + " rad/s: deg/s, not rad/s?");
-  }
   if (!tr.magnetometer.empty()) {
     std::vector<double> mn;
     for (const auto& s : tr.magnetometer) mn.push_back(s.v.norm());
@@ -265,10 +269,20 @@ std::vector<std::string> suspicious(const Trace& tr) {
                     num(s.std_dt * 1e3, 1) + " ms (std) around " + num(s.median_dt * 1e3, 1) +
                     " ms: irregular sampling");
     }
-    if (s.median_dt > 0 && 1.0 / s.median_dt < 20.0 && v->front().kind != SensorKind::magnetometer)
-      out.push_back(std::string(to_string(v->front().kind)) + " at " + num(1.0 / s.median_dt, 1) +
-                    " Hz: too slow for heel strikes (>= 50 Hz recommended)");
   }
+  // The streaming core's sensor health, the same as `run`'s and the C API's (units decided from
+  // the data, stopped and starved streams, late samples; docs/bad-input.md, "Sensor health").
+  const StreamHealth health = stream_health(tr);
+  for (int i = 0; i < kSensorStatusBits; ++i) {
+    const std::uint32_t bit = 1u << i;
+    if (!(health.status() & bit)) continue;
+    std::string w = sensor_status_message(bit);
+    if (std::isfinite(health.first_time(bit))) w += " (from t = " + num(health.first_time(bit), 3) + " s)";
+    out.push_back(w);
+  }
+  if (health.status() & kSensorGyroInDegrees)
+    out.push_back("gyroscope tilt ratio " + num(health.tilt_ratio(), 1) +
+                  " (the tilt of gravity it predicts / the accelerometer's; ~1 in rad/s, ~57 in deg/s)");
   return out;
 }
 
@@ -393,6 +407,11 @@ void print_text(std::ostream& o, const std::string& path, const io::ReadOptions&
   print_sensor(o, "magnetometer", tr.magnetometer, "uT");
   o << "units:\n";
   for (const auto& u : report.units) o << "  " << u << '\n';
+  if (!tr.gyroscope.empty() && !tr.accelerometer.empty()) {
+    const StreamHealth h = stream_health(tr);
+    o << "  gyroscope units from the data: tilt ratio " << num(h.tilt_ratio(), 2)
+      << " (the tilt of gravity it predicts / the accelerometer's: ~1 in rad/s, ~57 in deg/s)\n";
+  }
   o << "converted:\n";
   if (report.notes.empty()) o << "  nothing\n";
   for (const auto& n : report.notes) o << "  " << n << '\n';

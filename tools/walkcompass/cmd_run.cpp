@@ -1,4 +1,6 @@
 // walkcompass run TRACE [-o FILE]: the walking direction at every heel strike, as CSV.
+#include <cmath>
+#include <cstdint>
 #include <iostream>
 #include <memory>
 #include <optional>
@@ -8,8 +10,28 @@
 #include "run_trace.hpp"
 #include "walkcompass/io/output_file.hpp"
 #include "walkcompass/io/trace_io.hpp"
+#include "walkcompass/sensor_health.hpp"
+#include "walkcompass/step_event.hpp"
 
 namespace walkcompass::cli {
+
+namespace {
+// The step flag that marks the rows a stream-health finding affects.
+std::uint32_t health_flag(std::uint32_t bit) {
+  switch (bit) {
+    case kSensorAccelInG:
+    case kSensorGyroInDegrees:
+    case kSensorMagRescaled: return kStepUnitsRescaled;
+    case kSensorGyroStopped:
+    case kSensorGyroStarved: return kStepStreamDegraded | kStepNoGyroscope;
+    case kSensorAccelStopped:
+    case kSensorAccelStarved: return kStepStreamDegraded;
+    case kSensorMagImplausible: return kStepNoCompass;
+    case kSensorLateSamples: return kStepLateSamples;
+    default: return 0;
+  }
+}
+}  // namespace
 
 void register_run(CLI::App& app) {
   auto* cmd = app.add_subcommand(
@@ -83,6 +105,17 @@ void register_run(CLI::App& app) {
                 << sum.implausible
                 << " of them replaced by the last plausible sample): the steps around them carry "
                    "flag 512\n";
+    // Stream health (docs/bad-input.md, "Sensor health"): one line per finding, the same
+    // sentences as `info` and wc_sensor_status().
+    for (int i = 0; i < kSensorStatusBits; ++i) {
+      const std::uint32_t bit = 1u << i;
+      if (!(sum.sensor_status & bit) || bit == kSensorAccelSaturated) continue;  // said above
+      std::cerr << "walkcompass: warning: " << args->trace << ": " << sensor_status_message(bit);
+      if (std::isfinite(sum.status_t[i])) std::cerr << " (from t = " << sum.status_t[i] << " s)";
+      if (bit == kSensorLateSamples) std::cerr << "; " << sum.late << " late sample(s)";
+      if (const std::uint32_t f = health_flag(bit)) std::cerr << "; flag " << f;
+      std::cerr << "\n";
+    }
     std::cerr << "walkcompass: " << steps << " heel strikes, " << with_estimate
               << " with a walking direction (" << sum.low_confidence
               << " of low confidence, flag 1024); placement:";

@@ -154,6 +154,9 @@ RunSummary run_trace(const std::string& path, const EstimatorOptions& options,
   sum.gap_resets = est.gap_resets();
   sum.saturated = est.saturated_samples();
   sum.implausible = est.implausible_samples();
+  sum.sensor_status = est.sensor_status();
+  for (int i = 0; i < kSensorStatusBits; ++i) sum.status_t[i] = est.stream_health().first_time(1u << i);
+  sum.late = est.late_samples();
   sum.duration_s = any ? t_last - t_first : 0.0;
   return sum;
 }

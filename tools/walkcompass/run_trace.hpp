@@ -3,6 +3,7 @@
 #pragma once
 
 #include <cstddef>
+#include <cstdint>
 #include <functional>
 #include <map>
 #include <ostream>
@@ -10,6 +11,7 @@
 
 #include "options.hpp"
 #include "walkcompass/io/input_summary.hpp"
+#include "walkcompass/sensor_health.hpp"
 #include "walkcompass/types.hpp"
 
 namespace walkcompass::cli {
@@ -23,6 +25,9 @@ struct RunSummary {
   std::size_t saturated = 0;    ///< accelerometer samples clipped or beyond a body's (flag 512)
   std::size_t implausible = 0;  ///< of which beyond a body's acceleration (replaced)
   std::size_t low_confidence = 0;  ///< steps flagged low confidence (flag 1024)
+  std::uint32_t sensor_status = 0;  ///< SensorStatus bits (sensor_health.hpp)
+  double status_t[kSensorStatusBits] = {};  ///< s, when each SensorStatus bit was first set
+  std::size_t late = 0;      ///< samples late behind another sensor's (flag 4096)
   double duration_s = 0.0;  ///< first to last sample time of the recording
   std::map<Placement, std::size_t> placements;
 };

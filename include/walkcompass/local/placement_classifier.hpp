@@ -117,8 +117,8 @@ class PlacementClassifier {
 
   PlacementSettings s_;
   PlacementFeatures f_;
-  double last_accel_t_ = -1.0;
-  double last_gyro_t_ = -1.0;
+  double last_accel_t_ = -1e300;  // s; -1e300: no sample yet (a negative time is a sample)
+  double last_gyro_t_ = -1e300;   // s; -1e300: no sample yet
   double gyro_ms_ = 0.0, accel_ms_ = 0.0, gyro_weight_ = 0.0;
   double gyro_vert_ms_ = 0.0, accel_vert_ms_ = 0.0, accel_horiz_ms_ = 0.0;
   Vec3 last_up_ = Vec3::UnitZ();    // device frame, unit: the latest accelerometer sample's
