@@ -56,7 +56,82 @@ accel_spike() {
   "$WC" run "$SAMPLE" -o "$D/clean.csv" 2>/dev/null || fail "the run on the sample failed"
 }
 
+# edit_sensor NAME AWK: the sample's NAME.csv through the awk program AWK (-F, OFS=,; line 1 is
+# the header), then the checksums again (the case's trace is the edited one).
+edit_sensor() {
+  awk -F, -v OFS=, "$2" "$SAMPLE/$1.csv" > "$T/$1.csv"
+  BEFORE=$(sums "$T")
+}
+# all_flagged FILE BIT AFTER: every row of FILE with t > AFTER has BIT set (and there are some).
+all_flagged() {
+  n=$(after "$1" "$3")
+  [ "$n" -gt 10 ] || fail "only $n rows after t = $3"
+  m=$(awk -F, -v bit="$2" -v t="$3" 'NR == 1 { for (i = 1; i <= NF; i++) if ($i == "flags") c = i; next }
+    $1 > t && int($c / bit) % 2 == 1 { n++ } END { print n + 0 }' "$1")
+  [ "$m" -eq "$n" ] || fail "$m of $n rows after t = $3 carry flag $2"
+}
+# headings FILE: rows of FILE with a heading.
+headings() {
+  awk -F, 'NR == 1 { for (i = 1; i <= NF; i++) if ($i == "heading_deg") c = i; next }
+    $c != "" { n++ } END { print n + 0 }' "$1"
+}
+
 case $CASE in
+  run_gyro_stops)  # the gyroscope stops at t = 60 s: degraded mode, flags 2 + 2048
+    edit_sensor gyroscope 'NR == 1 || $1 < 60 { print }'
+    run_wc run "$T" -o "$D/out.csv"
+    expect 0 "warning: .*: gyroscope stopped while the accelerometer went on: degraded mode \(no gyroscope\) from there \(from t = 59\.9[0-9]* s\); flag 2050"
+    all_flagged "$D/out.csv" 2048 62.5
+    all_flagged "$D/out.csv" 2 62.5
+    inputs_unchanged ;;
+  run_gyro_one_row)  # a gyroscope file with one row
+    edit_sensor gyroscope 'NR <= 2 { print }'
+    run_wc run "$T" -o "$D/out.csv"
+    expect 0 "warning: .*: gyroscope stopped while the accelerometer went on"
+    all_flagged "$D/out.csv" 2048 3
+    inputs_unchanged ;;
+  run_gyro_5hz)  # every 40th gyroscope row of 200 Hz: starved
+    edit_sensor gyroscope 'NR == 1 || NR % 40 == 2 { print }'
+    run_wc run "$T" -o "$D/out.csv"
+    expect 0 "warning: .*: gyroscope below the usable rate \(20 Hz\): degraded mode"
+    all_flagged "$D/out.csv" 2048 5
+    inputs_unchanged ;;
+  run_accel_in_g)  # the accelerometer in g: rescaled, the steps found
+    edit_sensor accelerometer 'NR == 1 { print; next } { print $1, $2 / 9.80665, $3 / 9.80665, $4 / 9.80665 }'
+    run_wc run "$T" -o "$D/out.csv"
+    "$WC" run "$SAMPLE" -o "$D/clean.csv" 2>/dev/null || fail "the run on the sample failed"
+    expect 0 "warning: .*: accelerometer in g .*: rescaled to m/s\^2 .*; flag 8192"
+    all_flagged "$D/out.csv" 8192 0
+    [ "$(after "$D/out.csv" 5)" -ge "$(($(after "$D/clean.csv" 5) - 3))" ] || fail "steps lost"
+    inputs_unchanged ;;
+  run_gyro_in_degrees)  # the gyroscope in deg/s: rescaled
+    edit_sensor gyroscope 'NR == 1 { print; next } { k = 57.29577951308232; print $1, $2 * k, $3 * k, $4 * k }'
+    run_wc run "$T" -o "$D/out.csv"
+    expect 0 "warning: .*: gyroscope in deg/s .*: rescaled to rad/s .*; flag 8192"
+    all_flagged "$D/out.csv" 8192 10
+    inputs_unchanged ;;
+  run_mag_zeros)  # a magnetometer of zeros: no compass, flag 16384, no heading
+    edit_sensor magnetometer 'NR == 1 { print; next } { print $1, 0, 0, 0 }'
+    run_wc run "$T" -o "$D/out.csv"
+    expect 0 "warning: .*: magnetometer implausible .*: no compass from it .*; flag 16384"
+    all_flagged "$D/out.csv" 16384 0
+    [ "$(headings "$D/out.csv")" -eq 0 ] || fail "rows with a heading from a field of zeros"
+    inputs_unchanged ;;
+  run_mag_in_nt)  # the magnetometer in nT: rescaled
+    edit_sensor magnetometer 'NR == 1 { print; next } { print $1, $2 * 1000, $3 * 1000, $4 * 1000 }'
+    run_wc run "$T" -o "$D/out.csv"
+    expect 0 "warning: .*: magnetometer in nT or gauss .*: rescaled to uT"
+    all_flagged "$D/out.csv" 8192 0
+    [ "$(headings "$D/out.csv")" -gt 100 ] || fail "no headings after the rescale"
+    inputs_unchanged ;;
+  run_healthy_no_health_warning)  # the sample itself: none of these warnings, none of the flags
+    run_wc run "$T" -o "$D/out.csv"
+    expect 0 "heel strikes"
+    echo "$ERR" | grep -Eq "stopped while|usable rate|in g \(|in deg/s|implausible|arrived late|nT or gauss" && fail "a health warning on the healthy sample"
+    for bit in 2048 4096 8192 16384; do
+      [ "$(flagged "$D/out.csv" $bit)" -eq 0 ] || fail "rows flagged $bit"
+    done
+    inputs_unchanged ;;
   run_onto_accelerometer)
     run_wc run "$T" -o "$T/accelerometer.csv"
     expect 2 "accelerometer.csv: is in the recording .* named like its file accelerometer.csv: write the output elsewhere" ;;

@@ -42,7 +42,9 @@ void register_run(CLI::App& app) {
       "compass_heading_deg, north_x,_y,_z, north_source, step_period (s), impact (m/s^2), flags,\n"
       "local_sigma_deg (deg). flags: 1 warming up, 2 no gyroscope, 4 gap reset, 16 turning,\n"
       "32 incomplete, 64 steps disagree, 128 weak stride (16, 64, 128: earlier steps' median),\n"
-      "256 held in front off the phone's axis, 512 accelerometer clipped, 1024 low confidence (sigma above 45 deg).");
+      "256 held in front off the phone's axis, 512 accelerometer clipped, 1024 low confidence (sigma above 45 deg),\n"
+      "2048 a sensor stream stopped or below 20 Hz (degraded mode), 4096 samples late, 8192 units\n"
+      "rescaled (decided from the data), 16384 magnetometer implausible: no compass (docs/bad-input.md).");
   struct Args {
     std::string trace;
     std::string output = "-";
