@@ -436,6 +436,33 @@ static int cmd_bad_args(void) {
   CHECK(wc_rejected_samples(h) == 0);
   CHECK(wc_push_accelerometer(h, 0.0, 0.0, 0.0, 9.81) == WC_OK);
   wc_destroy(h);
+  h = NULL;
+
+  /* Sensor health (WC_API_VERSION 7): a NULL handle reports nothing; a gyroscope pushed 0.5 s
+   * behind the accelerometer is used (WC_OK) but late; a magnetometer of zeros is implausible;
+   * an accelerometer in g is rescaled; wc_reset clears all of it. */
+  CHECK(WC_API_VERSION >= 7);
+  CHECK(wc_sensor_status(NULL) == WC_SENSOR_OK);
+  CHECK(wc_late_samples(NULL) == 0);
+  CHECK(wc_sensor_status_message(WC_SENSOR_OK) != NULL && strlen(wc_sensor_status_message(WC_SENSOR_OK)) == 0);
+  CHECK(strlen(wc_sensor_status_message(WC_SENSOR_LATE_SAMPLES | WC_SENSOR_GYRO_STOPPED)) == 0);
+  CHECK(strlen(wc_sensor_status_message(1u << 31)) == 0);
+  CHECK(strstr(wc_sensor_status_message(WC_SENSOR_MAG_IMPLAUSIBLE), "no compass") != NULL);
+  CHECK(wc_create(NULL, &h) == WC_OK && h != NULL);
+  if (!h) return 1;
+  for (code = 0; code <= 100; ++code)
+    CHECK(wc_push_accelerometer(h, code * 0.01, 0.0, 0.0, 1.0) == WC_OK); /* in g */
+  CHECK(wc_sensor_status(h) & WC_SENSOR_ACCEL_IN_G);
+  CHECK(wc_push_gyroscope(h, 0.5, 0.0, 0.0, 0.0) == WC_OK);
+  CHECK(wc_late_samples(h) == 1);
+  CHECK(wc_sensor_status(h) & WC_SENSOR_LATE_SAMPLES);
+  for (code = 0; code < 40; ++code)
+    CHECK(wc_push_magnetometer(h, 1.0 + code * 0.02, 0.0, 0.0, 0.0) == WC_OK);
+  CHECK(wc_sensor_status(h) & WC_SENSOR_MAG_IMPLAUSIBLE);
+  CHECK(!(wc_sensor_status(h) & WC_SENSOR_GYRO_IN_DEGREES));
+  CHECK(wc_reset(h) == WC_OK);
+  CHECK(wc_sensor_status(h) == WC_SENSOR_OK && wc_late_samples(h) == 0);
+  wc_destroy(h);
 
   /* Every status has a message, unknown codes too. */
   CHECK(strcmp(wc_status_message(WC_OK), "ok") == 0);
