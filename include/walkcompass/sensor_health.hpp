@@ -68,6 +68,11 @@ struct HealthSettings {
   /// not overlap the plausible one above)
   double earth_field_min_ut = 10.0;
   double earth_field_max_ut = 200.0;
+  /// samples, magnetometer samples whose mean dip (against the accelerometer's gravity) is
+  /// compared with the model's at the site; deg, only where the model's dip is at least
+  /// `dip_min_deg` (near the magnetic equator the sign says nothing) and the measured one too
+  int dip_samples = 500;
+  double dip_min_deg = 20.0;
   /// samples, the field's magnitude is the mean over about this many (exponential average)
   int field_samples = 32;
   /// s, a magnetometer repeating the same vector this long is stuck (a real one's noise moves
@@ -119,9 +124,12 @@ enum SensorStatus : std::uint32_t {
   kSensorLateSamples = 1u << 9,      ///< samples arrived late_s or more behind another sensor's
   kSensorAccelSaturated = 1u << 10,  ///< accelerometer clipped or beyond a body's (AccelerometerHealth)
   kSensorMagRescaled = 1u << 11,     ///< magnetometer in nT or gauss: rescaled to uT (decided from data)
+  /// the field's dip has the opposite sign of the model's at the site: an axis convention is
+  /// wrong (said, not corrected: which sensor is flipped is not told by the dip alone)
+  kSensorDipOpposite = 1u << 12,
 };
 /// SensorStatus bits in use (bit i for i < kSensorStatusBits).
-inline constexpr int kSensorStatusBits = 12;
+inline constexpr int kSensorStatusBits = 13;
 
 /// A static English sentence for one SensorStatus bit ("" for none or several).
 [[nodiscard]] const char* sensor_status_message(std::uint32_t bit) noexcept;
@@ -131,8 +139,10 @@ inline constexpr int kSensorStatusBits = 12;
 class StreamHealth {
  public:
   /// `stop_s` (s): a stream silent longer than this while another goes on has stopped.
-  /// `reference_field_ut` (uT, 0: unknown): the model's field at the site.
-  StreamHealth(const HealthSettings& settings, double stop_s, double reference_field_ut);
+  /// `reference_field_ut` (uT, 0: unknown): the model's field at the site, `reference_dip_deg`
+  /// (deg, positive down) its dip.
+  StreamHealth(const HealthSettings& settings, double stop_s, double reference_field_ut,
+               double reference_dip_deg = 0.0);
 
   /// What update() says about one sample.
   struct Verdict {
@@ -202,6 +212,11 @@ class StreamHealth {
   Vec3 last_field_ = Vec3::Zero();
   double constant_since_ = 0.0;  // s, first sample of the current run of equal vectors
   bool mag_bad_ = false;
+  // The dip's sign against the model's (only with a site whose dip is large enough).
+  double model_dip_deg_ = 0.0;
+  bool dip_pending_ = false;
+  int dip_n_ = 0;
+  double dip_sine_sum_ = 0.0;  // sum of (unit field . down)
 };
 
 /// True when `v` (m/s^2) is within `margin` (fraction) below a common full-scale range

@@ -148,7 +148,9 @@ enum {
   WC_SENSOR_MAG_IMPLAUSIBLE = 1u << 8,    /**< field zero, stuck or not in uT: no compass */
   WC_SENSOR_LATE_SAMPLES = 1u << 9,       /**< samples pushed 0.1 s or more late (wc_late_samples) */
   WC_SENSOR_ACCEL_SATURATED = 1u << 10,   /**< accelerometer clipped (wc_saturated_samples) */
-  WC_SENSOR_MAG_RESCALED = 1u << 11       /**< magnetometer in nT or gauss: rescaled to uT */
+  WC_SENSOR_MAG_RESCALED = 1u << 11,      /**< magnetometer in nT or gauss: rescaled to uT */
+  WC_SENSOR_DIP_OPPOSITE = 1u << 12       /**< with a site: the field dips the other way than the
+                                               model's (an axis sign convention is wrong) */
 };
 
 /** The main tunable constants. Always start from wc_settings_default(). */

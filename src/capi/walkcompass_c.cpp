@@ -34,7 +34,8 @@ static_assert(std::uint32_t{WC_SENSOR_MAG_IMPLAUSIBLE} == std::uint32_t{walkcomp
 static_assert(std::uint32_t{WC_SENSOR_LATE_SAMPLES} == std::uint32_t{walkcompass::kSensorLateSamples});
 static_assert(std::uint32_t{WC_SENSOR_ACCEL_SATURATED} == std::uint32_t{walkcompass::kSensorAccelSaturated});
 static_assert(std::uint32_t{WC_SENSOR_MAG_RESCALED} == std::uint32_t{walkcompass::kSensorMagRescaled});
-static_assert(walkcompass::kSensorStatusBits == 12);
+static_assert(std::uint32_t{WC_SENSOR_DIP_OPPOSITE} == std::uint32_t{walkcompass::kSensorDipOpposite});
+static_assert(walkcompass::kSensorStatusBits == 13);
 
 struct wc_estimator {
   explicit wc_estimator(const walkcompass::EstimatorSettings& s) : est(s) {}

@@ -71,6 +71,10 @@ const char* sensor_status_message(std::uint32_t bit) noexcept {
              "it arrives, in time order";
     case kSensorAccelSaturated:
       return "accelerometer clipped at its range or beyond a body's acceleration";
+    case kSensorDipOpposite:
+      return "the magnetic field dips the other way than the model's at the site: an axis sign "
+             "convention is wrong (an iOS recording read as Android or the reverse? --format, "
+             "meta.json \"os\"): headings may be 180 deg off";
     case kSensorMagRescaled:
       return "magnetometer in nT or gauss (its mean field is the Earth's x 1000 or / 100): "
              "rescaled to uT; no compass before the decision";
@@ -91,8 +95,10 @@ constexpr double kRateHysteresis = 1.25;
 }  // namespace
 
 StreamHealth::StreamHealth(const HealthSettings& settings, double stop_s,
-                           double reference_field_ut)
+                           double reference_field_ut, double reference_dip_deg)
     : s_(settings), stop_s_(stop_s) {
+  model_dip_deg_ = reference_dip_deg;
+  dip_pending_ = reference_field_ut > 0.0 && std::abs(reference_dip_deg) >= s_.dip_min_deg;
   for (double& t : first_t_) t = std::nan("");
   if (reference_field_ut > 0.0) {
     field_min_ = reference_field_ut / s_.field_factor;
@@ -201,7 +207,8 @@ void StreamHealth::on_accelerometer(double t, const Vec3& v, Verdict& r) {
     }
   }
   r.scale = accel_scale_;
-  if (gyro_decided_ || !gyro_seen_ || accel_n_ < s_.accel_unit_samples) return;
+  const bool tilt = !gyro_decided_ && gyro_seen_;  // the gyroscope's units still to decide
+  if (!(tilt || dip_pending_) || accel_n_ < s_.accel_unit_samples) return;
   const Vec3 a = v * accel_scale_;
   const double n = a.norm();
   if (!(n > 1e-6)) return;
@@ -211,7 +218,7 @@ void StreamHealth::on_accelerometer(double t, const Vec3& v, Verdict& r) {
   } else {
     const double dt = std::clamp(t - last_accel_t_, 0.0, 0.2);
     const Vec3 next = (up_lp_ + (dt / (s_.tilt_lowpass_s + dt)) * (u - up_lp_)).normalized();
-    tilt_accel_ += (next - up_lp_).norm();  // chord = angle for small steps
+    if (tilt) tilt_accel_ += (next - up_lp_).norm();  // chord = angle for small steps
     up_lp_ = next;
   }
   last_accel_t_ = t;
@@ -256,6 +263,17 @@ void StreamHealth::on_magnetometer(double t, const Vec3& v, Verdict& r) {
     }
   }
   r.scale = field_scale_;
+  if (dip_pending_ && !up_lp_.isZero(0.0) && n > 1e-6) {
+    // The dip: the angle of the field below the horizontal, positive down.
+    dip_sine_sum_ -= v.dot(up_lp_) / v.norm();
+    if (++dip_n_ >= s_.dip_samples) {
+      dip_pending_ = false;
+      const double dip_deg =
+          std::asin(std::clamp(dip_sine_sum_ / static_cast<double>(dip_n_), -1.0, 1.0)) / kDegToRad;
+      if (dip_deg * model_dip_deg_ < 0.0 && std::abs(dip_deg) >= s_.dip_min_deg)
+        set(kSensorDipOpposite, t);
+    }
+  }
   if (field_n_ == 1 || v != last_field_) constant_since_ = t;
   last_field_ = v;
   // Before the unit is decided a field that is not in uT is set aside (no compass).

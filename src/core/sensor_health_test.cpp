@@ -182,5 +182,27 @@ TEST(StreamHealth, EveryBitHasASentence) {
   EXPECT_STREQ(sensor_status_message(3u), "");
 }
 
+// The field dips 60 deg down (northern hemisphere): with the model's dip of +60 deg nothing is
+// said; against a model of -60 deg (a site in the south) the sign is opposite; without a site,
+// or near the magnetic equator, the dip is not judged.
+TEST(StreamHealth, ADipOfTheOppositeSignToTheModelsIsSaid) {
+  const auto run = [](double field_ut, double model_dip_deg) {
+    StreamHealth h(HealthSettings{}, kStop, field_ut, model_dip_deg);
+    const double dip = 60.0 * 3.14159265358979 / 180.0;
+    for (int i = 0; i < 1200; ++i) {  // 12 s: accelerometer 100 Hz, magnetometer 50 Hz
+      const double t = i * 0.01;
+      h.update(SensorKind::accelerometer, t, Vec3(0.0, 0.0, kG));
+      if (i % 2 == 0)
+        h.update(SensorKind::magnetometer, t,
+                 48.0 * Vec3(0.0, std::cos(dip), -std::sin(dip)) + Vec3(0.1 * std::sin(i), 0, 0));
+    }
+    return (h.status() & kSensorDipOpposite) != 0;
+  };
+  EXPECT_FALSE(run(48.0, 60.0));
+  EXPECT_TRUE(run(48.0, -60.0));
+  EXPECT_FALSE(run(0.0, -60.0));   // no site
+  EXPECT_FALSE(run(48.0, -10.0));  // near the magnetic equator
+}
+
 }  // namespace
 }  // namespace walkcompass

@@ -124,10 +124,15 @@ case $CASE in
     all_flagged "$D/out.csv" 8192 0
     [ "$(headings "$D/out.csv")" -gt 100 ] || fail "no headings after the rescale"
     inputs_unchanged ;;
+  run_mag_flipped)  # the magnetometer's axes negated: the dip against the model's says so
+    edit_sensor magnetometer 'NR == 1 { print; next } { print $1, -$2, -$3, -$4 }'
+    run_wc run "$T" -o "$D/out.csv"
+    expect 0 "warning: .*: the magnetic field dips the other way than the model's at the site: an axis sign convention is wrong"
+    inputs_unchanged ;;
   run_healthy_no_health_warning)  # the sample itself: none of these warnings, none of the flags
     run_wc run "$T" -o "$D/out.csv"
     expect 0 "heel strikes"
-    echo "$ERR" | grep -Eq "stopped while|usable rate|in g \(|in deg/s|implausible|arrived late|nT or gauss" && fail "a health warning on the healthy sample"
+    echo "$ERR" | grep -Eq "stopped while|usable rate|in g \(|in deg/s|implausible|arrived late|nT or gauss|dips the other" && fail "a health warning on the healthy sample"
     for bit in 2048 4096 8192 16384; do
       [ "$(flagged "$D/out.csv" $bit)" -eq 0 ] || fail "rows flagged $bit"
     done

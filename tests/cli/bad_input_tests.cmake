@@ -9,7 +9,7 @@ set(WC_BAD_INPUT_CASES
   eval_json_full_disk zip_same_as_folder zip_entry_outside unknown_csv_points_to_columns
   run_accel_spike run_accel_burst_16g run_low_confidence_counted hwa_onto_input
   run_gyro_stops run_gyro_one_row run_gyro_5hz run_accel_in_g run_gyro_in_degrees run_mag_zeros
-  run_mag_in_nt run_healthy_no_health_warning)
+  run_mag_in_nt run_mag_flipped run_healthy_no_health_warning)
 foreach(case IN LISTS WC_BAD_INPUT_CASES)
   add_test(NAME cli.output_${case} COMMAND sh ${CMAKE_CURRENT_SOURCE_DIR}/cli/bad_input_case.sh
     $<TARGET_FILE:walkcompass_cli> ${PROJECT_SOURCE_DIR}/data/sample

@@ -12,6 +12,7 @@
 
 #include "commands.hpp"
 #include "options.hpp"
+#include "walkcompass/global/batch.hpp"
 #include "walkcompass/io/recording.hpp"
 #include "walkcompass/sensor_health.hpp"
 #include "walkcompass/settings.hpp"
@@ -203,7 +204,10 @@ void print_sensor(std::ostream& o, const char* name, const std::vector<SensorSam
 // The streaming core's stream health over the whole recording (its samples merged in time order).
 StreamHealth stream_health(const Trace& tr) {
   const EstimatorSettings settings;
-  StreamHealth health(settings.health, settings.gap_reset, 0.0);
+  // The site's field and dip from the magnetic model, as `run` has them (none without a site).
+  const GlobalDirectionSettings site = settings_for_site(tr.meta, settings.global);
+  StreamHealth health(settings.health, settings.gap_reset, site.reference_field_ut,
+                      site.reference_dip_deg);
   for_each_merged(tr, [&](const SensorSample& s) { health.update(s.kind, s.t, s.v); });
   return health;
 }
