@@ -27,10 +27,10 @@ struct Settable {
 #define WC_SET_RULE(p)                                                               \
   WC_SET(local.p.lag), WC_SET(local.p.median_steps), WC_SET(local.p.both_legs),      \
       WC_SET(local.p.weight_by_strength), WC_SET(local.p.max_step_disagreement_deg), \
-      WC_SET(local.p.sigma_per_spread)
+      WC_SET(local.p.sigma_per_spread), WC_SET(local.p.step_part_weight)
 
-// The constants of the step detector and the stride filter (constants-local.md); the others
-// have options of their own or are not fitted.
+// The constants of the step detector, the stride filter, the swing sign and the placement
+// classifier (constants-local.md); the others have options of their own or are not fitted.
 const Settable kSettables[] = {
     WC_SET(steps.min_prominence),
     WC_SET(steps.relative_threshold),
@@ -52,11 +52,25 @@ const Settable kSettables[] = {
     WC_SET(local.palm_axis_hold_steps),
     WC_SET(local.palm_min_tilt_deg),
     WC_SET(local.palm_reverse_steps),
+    WC_SET(local.palm_sign_memory_steps),
+    WC_SET(local.swing_sign.memory_steps),
+    WC_SET(local.swing_sign.min_majority_steps),
     WC_SET(local.sigma_per_spread),
     WC_SET(local.sigma_floor_deg),
     WC_SET(local.min_relative_strength),
     WC_SET(local.strength_steps),
     WC_SET(local.min_strength_steps),
+    WC_SET(placement.window),
+    WC_SET(placement.min_confidence),
+    WC_SET(placement.swing_max_up_y),
+    WC_SET(placement.frame_free),
+    WC_SET(placement.limb_min_rotation),
+    WC_SET(placement.limb_min_swing_deg),
+    WC_SET(placement.limb_min_step_chord),
+    WC_SET(placement.swing_min_score),
+    WC_SET(placement.palm_min_up_z),
+    WC_SET(placement.posture_window),
+    WC_SET(placement.posture_change_deg),
 };
 
 #undef WC_SET_RULE
