@@ -71,6 +71,9 @@ void check_options(const EstimatorOptions& o) {
   if (!errors.empty()) throw UsageError(describe(errors));
 }
 
+// The options that tune the estimator's constants, listed after the others in --help.
+constexpr const char* kResearchGroup = "Research (the constants of docs/research/constants-*.md)";
+
 void add_estimator_options(CLI::App& cmd, EstimatorOptions& o) {
   cmd.add_option("--method", o.method,
                  "local-direction rules: 'hwa' (from the human-walk analysis) or 'paper' (the\n"
@@ -149,12 +152,15 @@ void add_estimator_options(CLI::App& cmd, EstimatorOptions& o) {
                  "site height above the WGS-84 ellipsoid, km, with --lat --lon (default 0)");
   cmd.add_option("--date", o.date,
                  "date of the recording, decimal year or YYYY-MM-DD (default: meta.json)");
-  std::string paths;
-  for (const std::string_view p : settable_paths()) (paths += paths.empty() ? "" : ", ") += p;
   cmd.add_option("--set", o.set,
-                 "PATH=VALUE: one estimator constant by its member path, for the\n"
-                 "leave-one-walker-out fits (scripts/lowo.sh; repeatable). Paths: " + paths)
-      ->group("Fitting");
+                 "PATH=VALUE: one estimator constant by its member path, e.g. local.trim_deg=20,\n"
+                 "for the leave-one-walker-out fits (scripts/lowo.sh; repeatable). An unknown path\n"
+                 "lists the paths")
+      ->group(kResearchGroup);
+  for (const char* name : {"--imt-clean-field", "--north-spread", "--north-window", "--north-lost-readings",
+                           "--north-tracking-time", "--north-palm-complementary", "--attitude-bias-rate",
+                           "--attitude-rejection"})
+    cmd.get_option(name)->group(kResearchGroup);
   for (const OptionSetting& m : kOptionSettings) {
     CLI::Option* opt = cmd.get_option_no_throw(std::string(m.option));
     if (const auto range = setting_range(m.setting); opt != nullptr && range)

@@ -94,7 +94,9 @@ void apply_set(EstimatorSettings& s, std::string_view assignment) {
       e.set(s, v);
       return;
     }
-  throw UsageError("--set: no setting '" + std::string(path) + "' (walkcompass eval --help lists them)");
+  std::string paths;
+  for (const Settable& e : kSettables) (paths += paths.empty() ? "" : ", ") += e.path;
+  throw UsageError("--set: no setting '" + std::string(path) + "'; the paths: " + paths);
 }
 
 std::vector<std::string_view> settable_paths() {
