@@ -229,6 +229,7 @@ std::optional<StepDirection> axis_sign_step_direction(const StepWindow& w, doubl
   // the sign only (the weak-stride test compares this with the walk's recent strides).
   out.strength = std::abs(c_whole);
   out.whole_agrees = (c_whole >= 0.0) == (c >= 0.0);
+  if (!whole) out.sign_part = Vec3(d.x(), d.y(), 0.0);
   return out;
 }
 

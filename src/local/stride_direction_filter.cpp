@@ -63,7 +63,13 @@ StrideEstimate StrideDirectionFilter::update(const StepWindow& w, Placement plac
   // classifier calls otherwise does not move the phone in the hand, so it does not reset it).
   if (placement == Placement::swing && state_.done.back().valid && dir) {
     DoneStep& d = state_.done.back();
-    state_.swing_sign.add(d.local, dir->whole_agrees);
+    // The weighted part's sign, read from this step's and the previous one's sum (the two
+    // legs' windows): what keeps its sign from one heel strike to the next while the stride's
+    // own part turns over with the leg cancels (docs/research/local-direction.md, "Swing sign").
+    const Vec3 pair = dir->sign_part + state_.previous_sign_part;
+    const bool pair_flips = dir->sign_part.norm() > 0.0 && pair.dot(dir->world) < 0.0;
+    state_.previous_sign_part = dir->sign_part;
+    state_.swing_sign.add(pair_flips ? Vec3(-d.local) : d.local, dir->whole_agrees != pair_flips);
     // The other placements' sign vote reads the recent steps' signs: it keeps reading the
     // whole covariance's, whatever PlacementRule::step_part_weight the swing's own decision uses.
     if (!dir->whole_agrees) d.local = -d.local;

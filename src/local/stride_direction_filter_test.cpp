@@ -143,12 +143,18 @@ TEST(StrideDirectionFilter, VigorousSwingSignedByTheStrideHarmonic) {
   old_rule.swing_sign.memory_steps = 0.0;
   EXPECT_GT(swing_flip_share(old_rule), 0.5);  // the rule this replaces: mostly backward
   // The stride-frequency part (step_part_weight 0; off by default: docs/research/
-  // local-direction.md, "Swing sign") deciding from the first step on. (With the default
-  // majority of 5 steps this short walk still flips most of its steps: not understood yet.)
+  // local-direction.md, "Swing sign") deciding from the first step on. On this walk's first
+  // ~17 steps each window's stride part signs the two legs opposite ways; read from the two
+  // legs' sum it does not (0 % flips; each window alone: 7 %).
   LocalDirectionSettings stride_part;
   stride_part.swing.step_part_weight = 0.0;
   stride_part.swing_sign.min_majority_steps = 0.0;
-  EXPECT_LT(swing_flip_share(stride_part), 0.10);
+  EXPECT_LT(swing_flip_share(stride_part), 0.03);
+  // With the default majority of 5 steps the whole covariance decides the first steps (15 %;
+  // each window alone: the majority forms after 28 of 42 steps, 63 %).
+  LocalDirectionSettings majority;
+  majority.swing.step_part_weight = 0.0;
+  EXPECT_LT(swing_flip_share(majority), 0.25);
 }
 
 }  // namespace

@@ -175,6 +175,11 @@ struct StepDirection {
   /// the axis the same way as the weighted one (true where the rule does not weigh its parts).
   /// The swing's per-walk decision keeps both (SwingSign).
   bool whole_agrees = true;
+  /// m^2/s^4, levelled frame: the weighted covariance that signed `world` (axis_sign with
+  /// PlacementRule::step_part_weight below 1; zero elsewhere). The swing's per-walk decision adds
+  /// two consecutive steps' (one per leg): a drift within the window that does not turn over with
+  /// the leg cancels in the pair (docs/research/local-direction.md, "Swing sign").
+  Vec3 sign_part = Vec3::Zero();
 };
 
 /// HWA rule: matched filter over [t - period, t + period).

@@ -63,6 +63,8 @@ class StrideDirectionFilter {
     int estimates = 0;                   // valid steps so far
     double palm_against = 0.0;  // palm: the estimates' summed evidence against the edge ahead (steps)
     SwingSign swing_sign;                // the swinging hand's per-walk sign evidence
+    // m^2/s^4, levelled frame: the last swing step's StepDirection::sign_part (zero: none yet)
+    Vec3 previous_sign_part = Vec3::Zero();
   };
 
   bool turning(double yaw_rate);
