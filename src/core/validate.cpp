@@ -104,6 +104,7 @@ const Entry kEntries[] = {
     WC_SETTING(placement.limb_min_rotation, positive(100.0, "rad/s")),
     WC_SETTING(placement.limb_min_swing_deg, positive(180.0, "deg")),
     WC_SETTING(placement.limb_min_step_chord, closed(0.0, 2.0)),
+    WC_SETTING(placement.screen_up_limb_min_hv, closed(-20.0, 20.0)),
     WC_SETTING(placement.swing_min_score, closed(-20.0, 20.0)),
     WC_SETTING(placement.palm_min_up_z, closed(0.0, 2.0)),
     WC_SETTING(placement.posture_window, positive(kMaxWindow, "s")),

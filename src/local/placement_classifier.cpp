@@ -222,6 +222,9 @@ PlacementDecision PlacementClassifier::decide_frame_free(const PlacementFeatures
   // ln(1 - |mean up|) against its value at the threshold amplitude: 1 - |mean up| = (a / 2)^2.
   const double t = 0.5 * s.limb_min_swing_deg * kPi / 180.0;
   const double wander_margin = std::log(wander) - std::log(t * t);
+  // ln(horizontal / vertical acceleration RMS): a limb's arc against the trunk's bounce.
+  const double hv = std::log(std::max(f.accel_horizontal_rms, 0.05) /
+                             std::max(f.accel_vertical_rms, 0.05));
   const double across = std::sqrt(
       std::max(f.gyro_rms * f.gyro_rms - f.gyro_vertical_rms * f.gyro_vertical_rms, 0.0));
   // ln units, > 0: on a limb.
@@ -234,15 +237,16 @@ PlacementDecision PlacementClassifier::decide_frame_free(const PlacementFeatures
   // that tilts as the walk starts or the arm settles wanders like a thigh over the window but
   // not from one step to the next.
   if (s.limb_min_step_chord > 0.0 && f.step_swing > 0.0) {
-    const double chord_margin = std::log(f.step_swing) - std::log(s.limb_min_step_chord);
+    double chord_margin = std::log(f.step_swing) - std::log(s.limb_min_step_chord);
+    // With the screen up, a palm that sways with the stride has a limb's chord too; it is told
+    // by its acceleration, which follows the trunk's vertical bounce rather than an arc.
+    if (screen_up) chord_margin = std::min(chord_margin, hv - s.screen_up_limb_min_hv);
     limb_margin = screen_up ? chord_margin : std::max(limb_margin, chord_margin);
   }
   Placement placement = Placement::unknown;
   double margin = 0.0;
   if (limb_margin > 0.0) {
-    const double score = std::log(std::max(f.accel_horizontal_rms, 0.05) /
-                                  std::max(f.accel_vertical_rms, 0.05)) +
-                         std::log(0.5 * swing_rad);
+    const double score = hv + std::log(0.5 * swing_rad);
     placement = score > s.swing_min_score ? Placement::swing : Placement::pocket;
     margin = std::min(limb_margin, std::abs(score - s.swing_min_score));
   } else {

@@ -289,6 +289,32 @@ TEST(PlacementFrameFree, RotationAboutGravityIsNotALimb) {
   EXPECT_EQ(PlacementClassifier::decide(f, kFrameFree()).placement, Placement::ear);
 }
 
+TEST(PlacementFrameFree, AScreenUpChordIsALimbsOnlyWithALimbsAcceleration) {
+  // Screen up, the up vector 11 deg apart at successive heel strikes (a back pocket's chord,
+  // or a palm swaying with the stride). Accelerating across gravity more than along it (an arc
+  // about the hip): pocket. Following the trunk's vertical bounce (a hand in front): palm.
+  PlacementSettings s = kFrameFree();
+  PlacementFeatures f = palm();
+  f.step_swing = 0.2;
+  f.accel_horizontal_rms = 2.0;
+  f.accel_vertical_rms = 3.6;
+  EXPECT_EQ(PlacementClassifier::decide(f, s).placement, Placement::palm);
+  f.accel_horizontal_rms = 2.6;
+  f.accel_vertical_rms = 2.0;
+  EXPECT_EQ(PlacementClassifier::decide(f, s).placement, Placement::pocket);
+  // The acceleration condition off: the chord alone decides, the bouncing palm is a pocket.
+  f.accel_horizontal_rms = 2.0;
+  f.accel_vertical_rms = 3.6;
+  s.screen_up_limb_min_hv = -20.0;
+  EXPECT_EQ(PlacementClassifier::decide(f, s).placement, Placement::pocket);
+  // A chord below the threshold stays palm whatever the acceleration.
+  s = kFrameFree();
+  f.step_swing = 0.05;
+  f.accel_horizontal_rms = 2.6;
+  f.accel_vertical_rms = 2.0;
+  EXPECT_EQ(PlacementClassifier::decide(f, s).placement, Placement::palm);
+}
+
 TEST(PlacementFrameFree, AScreenUpPhoneMustAlsoSwingToBeOnALimb) {
   // Held in front and turned with the body (rotation across gravity like a thigh's) but not
   // swinging: palm. The same phone swinging like a thigh: pocket.

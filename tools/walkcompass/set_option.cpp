@@ -67,6 +67,7 @@ const Settable kSettables[] = {
     WC_SET(placement.limb_min_rotation),
     WC_SET(placement.limb_min_swing_deg),
     WC_SET(placement.limb_min_step_chord),
+    WC_SET(placement.screen_up_limb_min_hv),
     WC_SET(placement.swing_min_score),
     WC_SET(placement.palm_min_up_z),
     WC_SET(placement.posture_window),

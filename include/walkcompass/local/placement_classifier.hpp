@@ -50,6 +50,12 @@ struct PlacementSettings {
   /// one step later, a hand held in front or the head keeps its orientation (0.15: 8.6 deg; a
   /// back pocket, which rotates little, moves by 11..16 deg, the palm and the ear by 2..6 deg).
   double limb_min_step_chord = 0.15;
+  /// 1 (ln), with the screen up: ln(horizontal / vertical acceleration RMS) that the phone must
+  /// also exceed for its step chord to count as a limb's (-20 = not used): a thigh carries the
+  /// phone along an arc, across gravity more than along it, while a hand held in front follows
+  /// the trunk's vertical bounce, which dominates (0: the two equal; docs/research/placement.md,
+  /// "A palm that sways").
+  double screen_up_limb_min_hv = 0.0;
   /// 1 (ln), on a limb: ln(horizontal / vertical acceleration RMS) + ln(swing amplitude / 2,
   /// rad) above which it swings in the hand rather than sits in a pocket: a swinging hand
   /// travels a wider arc than a thigh and accelerates more across gravity than along it.
