@@ -15,6 +15,8 @@ import argparse, csv, math, os, subprocess, sys, glob
 FEATURES = ['wander', 'lgh', 'lg', 'lh', 'hv']  # + 'chord' (may be None)
 MIN_WEIGHT = 2.0       # s, as PlacementClassifier::decide (0.5 window)
 SCREEN_UP = 0.5        # |up_z| above which a stable phone is in the palm (as the C++)
+SCREEN_UP_MIN_HV = 0.0  # ln, screen up: the chord is a limb's only above this hv (as the C++,
+                        # screen_up_limb_min_hv; physical, not fitted)
 
 
 def features(f):
@@ -57,7 +59,8 @@ def klass(placement):
 
 # The decision (as PlacementClassifier::decide): a limb if the rotation rate across gravity or
 # the up vector's chord between successive heel strikes is high, with the screen up the chord
-# alone (stage 1), then a swinging hand rather than a pocket if the horizontal share of the
+# alone if the acceleration is more horizontal than vertical (stage 1), then a swinging hand
+# rather than a pocket if the horizontal share of the
 # acceleration plus half the up vector's wander is high (stage 2); a phone that is not on a limb
 # is in the palm if its screen faces up, else at the ear (stage 3, not fitted: SCREEN_UP).
 def limb_score(x, th):
@@ -70,7 +73,10 @@ def limb_score(x, th):
     if x['chord'] is None:
         return g
     c = x['chord'] - th['limb_chord']
-    return c if x['upz'] > SCREEN_UP else max(g, c)
+    if x['upz'] > SCREEN_UP:
+        # a palm swaying with the stride: its acceleration follows the trunk's vertical bounce
+        return min(c, x['hv'] - SCREEN_UP_MIN_HV)
+    return max(g, c)
 
 
 def swing_score(x):
