@@ -172,9 +172,9 @@ TEST(InriaLocalDirection, PalmMedianAndStraightRows) {
 // there is to score): the phones bounce with the body, so the palm rule's estimates stray 20-60
 // deg off the phone's y axis, which is nearer the walk. Held in front the bar is the naive phone
 // compass (device y levelled + tilt-compensated compass + declination, at the same events):
-// the heading must be below it on median, p75 and p90, with under 2% of it more than 90 deg off
-// (measured 1.6%: the target of 1% is not reached)
-// (docs/research/local-direction.md, "Palm: the phone's own axis").
+// the heading must be below it on median, p75 and p90, with under 1% of it more than 90 deg off
+// (the target; docs/research/local-direction.md, "Palm: the phone's own axis" and "Palm: the
+// edge ahead").
 TEST(MsIlcPalm, HeadingBelowThePhoneCompass) {
   WALKCOMPASS_REQUIRE_CORPUS("ms-ilc");
   std::vector<double> ours, phone, estimate_alone;
@@ -201,7 +201,8 @@ TEST(MsIlcPalm, HeadingBelowThePhoneCompass) {
   EXPECT_LT(a.p75, p.p75);
   EXPECT_LT(a.p90, p.p90);
   const auto flips = std::count_if(ours.begin(), ours.end(), [](double x) { return x > 90.0; });
-  EXPECT_LT(static_cast<double>(flips) / static_cast<double>(ours.size()), 0.02);
+  RecordProperty("flip_share", std::to_string(static_cast<double>(flips) / static_cast<double>(ours.size())));
+  EXPECT_LT(static_cast<double>(flips) / static_cast<double>(ours.size()), 0.01);
   // The estimate alone is the worse: the prior is what brings the heading below the bar.
   EXPECT_GT(e.p90, p.p90);
 }
