@@ -71,7 +71,7 @@ const PerWalker& inria_per_walker() {
   return out;
 }
 
-// Issue 17's per-placement median targets on the left-out walker, classifier placement, deg.
+// The per-placement median targets (docs/research/generalisation.md) on the left-out walker, classifier placement, deg.
 const std::map<std::string, double> kMedianTarget = {{"palm", 8.0},
                                                      {"front pocket", 12.0},
                                                      {"back pocket", 15.0},
@@ -79,7 +79,7 @@ const std::map<std::string, double> kMedianTarget = {{"palm", 8.0},
                                                      {"swing", 12.0}};
 
 // Placements where a walker misses the target: today's level (median deg, flip share) is the
-// guard for every walker, and the target must still hold for the best walker. The issue's
+// guard for every walker, and the target must still hold for the best walker. The
 // target is in the message. When written: back pocket 14.4 and 24.1 deg, 2.3% and 12.5% flips;
 // ear 17.0 and 12.5 deg, 4.4% and 0.9%; swing 8.8 and 7.3 deg, 3.2% and 0.0% (the table in
 // docs/research/constants-local.md, "Generalisation tests").
@@ -106,12 +106,12 @@ TEST(Generalisation, InriaPerWalkerMedianAndFlipsWithTheClassifier) {
     if (auto g = kGuard.find(placement); g != kGuard.end()) {
       EXPECT_LE(pool.median(), std::max(target, g->second.median))
           << placement << " " << walker << ": above today's level; target " << target
-          << " deg median (issue 17), not met";
+          << " deg median (generalisation target), not met";
       EXPECT_LE(pool.flips(), std::max(0.03, g->second.flips))
           << placement << " " << walker << ": above today's level; target 3% flips, not met";
     } else {
-      EXPECT_LE(pool.median(), target) << placement << " " << walker << " (issue 17 target)";
-      EXPECT_LE(pool.flips(), 0.03) << placement << " " << walker << " (issue 17 target)";
+      EXPECT_LE(pool.median(), target) << placement << " " << walker << " (generalisation target)";
+      EXPECT_LE(pool.flips(), 0.03) << placement << " " << walker << " (generalisation target)";
     }
   }
   for (const auto& [placement, b] : best) {
@@ -122,7 +122,7 @@ TEST(Generalisation, InriaPerWalkerMedianAndFlipsWithTheClassifier) {
 
 TEST(Generalisation, InriaClassifierRightPerWalker) {
   WALKCOMPASS_REQUIRE_CORPUS("inria-attitude");
-  // Target: the classifier right on >= 90% of steps per placement (issue 17). Met on the
+  // Target: the classifier right on >= 90% of steps per placement (generalisation target). Met on the
   // recorded mount except at the ear (84% / 59% when written) and one walker's swing (81%):
   // guarded at today's level.
   const std::map<std::string, double> guard = {{"ear", 0.57}, {"swing", 0.79}};
@@ -134,7 +134,7 @@ TEST(Generalisation, InriaClassifierRightPerWalker) {
                 key.second.c_str(), 100.0 * share);
     EXPECT_GE(share, floor) << key.first << " " << key.second
                             << (g != guard.end() ? ": below today's level; target 90%, not met"
-                                                 : " (issue 17 target 90%)");
+                                                 : " (generalisation target 90%)");
   }
 }
 
@@ -165,9 +165,9 @@ void expect_below_phone_compass(const HeadingPair& h, const std::string& what) {
   const auto a = eval::heading_stats(h.ours), p = eval::heading_stats(h.phone);
   std::printf("%s: heading %.1f / %.1f / %.1f, phone compass %.1f / %.1f / %.1f (n %zu)\n",
               what.c_str(), a.median, a.p75, a.p90, p.median, p.p75, p.p90, h.ours.size());
-  EXPECT_LT(a.median, p.median) << what << " (issue 17: below the phone compass)";
-  EXPECT_LT(a.p75, p.p75) << what << " (issue 17: below the phone compass)";
-  EXPECT_LT(a.p90, p.p90) << what << " (issue 17: below the phone compass)";
+  EXPECT_LT(a.median, p.median) << what << " (generalisation target: below the phone compass)";
+  EXPECT_LT(a.p75, p.p75) << what << " (generalisation target: below the phone compass)";
+  EXPECT_LT(a.p90, p.p90) << what << " (generalisation target: below the phone compass)";
 }
 
 // (ms-ilc: tests/real/local_direction_real_test.cpp, MsIlcPalm.HeadingBelowThePhoneCompass.)
@@ -183,7 +183,7 @@ TEST(Generalisation, InriaPalmHeadingBelowThePhoneCompass) {
 
 TEST(Generalisation, NjuPdrHandHeadingGuard) {
   WALKCOMPASS_REQUIRE_CORPUS("nju-pdr");
-  // Not met (issue 17: below the phone compass, 13.8 / 25.3 / 41.8 when written): most of its
+  // Not met (target: below the phone compass, 13.8 / 25.3 / 41.8 when written): most of its
   // steps are not classified palm. Guarded at today's level, 15.2 / 27.3 / 53.4.
   const HeadingPair h = held_in_front("nju-pdr", "hand");
   ASSERT_GT(h.ours.size(), 200u);
@@ -230,12 +230,12 @@ TEST(Generalisation, RemountMovesNoPlacementGivenMedianByMoreThanTwoDegrees) {
     for (std::size_t m = 1; m < pools.size(); ++m)
       EXPECT_LE(std::abs(pools[m].median() - pools[0].median()), 2.0)
           << placement << " mount " << m << ": " << pools[m].median() << " against "
-          << pools[0].median() << " deg recorded (issue 17: <= 2 deg)";
+          << pools[0].median() << " deg recorded (generalisation target: <= 2 deg)";
   }
 }
 
 // A small population (24 walkers, 6 per placement; seed 1, path "turns", 30 s), placement given.
-// Target (issue 17, 200 walkers): per placement median <= 8 deg, flips <= 2%. Met except in
+// Target (docs/research/generalisation.md, 200 walkers): per placement median <= 8 deg, flips <= 2%. Met except in
 // swing (guarded at today's level, 14.5 deg and 36% flips here when written: the sign rule
 // fails for walkers who phase or hold the arm differently, docs/research/generalisation.md).
 TEST(Generalisation, SmallPopulationPerPlacement) {
@@ -262,8 +262,8 @@ TEST(Generalisation, SmallPopulationPerPlacement) {
       EXPECT_LE(pool.median(), 16.0) << "swing: above today's level; target 8 deg, not met";
       EXPECT_LE(pool.flips(), 0.40) << "swing: above today's level; target 2% flips, not met";
     } else {
-      EXPECT_LE(pool.median(), 8.0) << to_string(p) << " (issue 17 target)";
-      EXPECT_LE(pool.flips(), 0.02) << to_string(p) << " (issue 17 target)";
+      EXPECT_LE(pool.median(), 8.0) << to_string(p) << " (generalisation target)";
+      EXPECT_LE(pool.flips(), 0.02) << to_string(p) << " (generalisation target)";
     }
   }
 }
